@@ -1,0 +1,140 @@
+"""The scoreboard: every controller on the same seeded episodes, one loop, one table.
+
+Rows of `scoreboard.csv`: env_id, scenario, controller, episode, seed, then the env's episode
+metrics (physical units) and the episode return. `scoreboard.md` has mean ± std per
+controller and the physical limit. Files are written to a temporary folder and moved into
+place only when all of them are complete.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import gymnasium as gym
+import numpy as np
+
+import envs  # noqa: F401  (registers the environments)
+from agents.evaluation import RolloutResult, rollout
+from baselines.base import Controller
+
+ControllerFactory = Callable[[Any], Controller]
+
+
+@dataclass
+class Score:
+    controller: str
+    privileged: bool
+    result: RolloutResult
+
+
+@dataclass
+class Scoreboard:
+    env_id: str
+    scenario: str
+    seed: int
+    episodes: int
+    metric_names: list[str]
+    scores: list[Score]
+
+
+def make_eval_env(env_id: str, episodes: int, env_kwargs: dict[str, Any]) -> Any:
+    return gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point", **env_kwargs)
+
+
+def run_scoreboard(
+    env_id: str,
+    controllers: list[tuple[str, ControllerFactory]],
+    episodes: int,
+    seed: int,
+    env_kwargs: dict[str, Any],
+    record: bool = True,
+) -> Scoreboard:
+    """Evaluate each controller on `episodes` episodes seeded seed … seed + episodes − 1."""
+    vec_env = make_eval_env(env_id, episodes, env_kwargs)
+    scores = []
+    for name, factory in controllers:
+        controller = factory(vec_env)
+        result = rollout(vec_env, controller, seed, record=record)
+        scores.append(Score(name, bool(getattr(controller, "privileged", False)), result))
+    metric_names = list(scores[0].result.metrics) if scores else []
+    scenario = vec_env.unwrapped.config.get("scenario", "")
+    vec_env.close()
+    return Scoreboard(env_id, scenario, seed, episodes, metric_names, scores)
+
+
+def _fmt(values: np.ndarray) -> str:
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return "—"
+    text = f"{finite.mean():.3f} ± {finite.std():.3f}"
+    return text if finite.size == values.size else f"{text} ({finite.size}/{values.size})"
+
+
+def markdown(board: Scoreboard) -> str:
+    """Mean ± std per controller over the episodes; oracle metrics of the physical limit."""
+    own = [m for m in board.metric_names if not m.startswith("oracle_")]
+    oracle = [m for m in board.metric_names if m.startswith("oracle_")]
+    lines = [
+        f"## {board.env_id} — scenario `{board.scenario}`, {board.episodes} episodes, seeds {board.seed}…{board.seed + board.episodes - 1}",
+        "",
+        "| controller | " + " | ".join(own + ["return"]) + " |",
+        "|---" * (len(own) + 2) + "|",
+    ]
+    for score in board.scores:
+        label = f"{score.controller} (privileged oracle)" if score.privileged else score.controller
+        cells = [_fmt(score.result.metrics[m]) for m in own] + [_fmt(score.result.returns)]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    if board.scores and oracle:
+        first = board.scores[0].result.metrics
+        cells = []
+        for m in own:
+            name = "oracle_" + m
+            cells.append(_fmt(first[name]) if name in first else ("1.000" if m == "limit_ratio" else ""))
+        lines.append("| **physical limit** | " + " | ".join(cells + [""]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_scoreboard(board: Scoreboard, out_dir: str | os.PathLike, plots: bool = True) -> list[Path]:
+    """Write scoreboard.csv, scoreboard.md and plots into `out_dir` (all or nothing)."""
+    out = Path(out_dir)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
+    try:
+        _write_csv(board, staging / "scoreboard.csv")
+        (staging / "scoreboard.md").write_text(markdown(board))
+        if plots:
+            from agents.plots import plot_scoreboard
+
+            plot_scoreboard(board, staging)
+        out.mkdir(parents=True, exist_ok=True)
+        written = []
+        for item in sorted(staging.iterdir()):
+            os.replace(item, out / item.name)
+            written.append(out / item.name)
+        return written
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def csv_columns(board: Scoreboard) -> list[str]:
+    return ["env_id", "scenario", "controller", "episode", "seed"] + board.metric_names + ["episode_return"]
+
+
+def _write_csv(board: Scoreboard, path: Path) -> None:
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(csv_columns(board))
+        for score in board.scores:
+            for episode in range(board.episodes):
+                values = [score.result.metrics[m][episode] for m in board.metric_names] + [score.result.returns[episode]]
+                writer.writerow(
+                    [board.env_id, board.scenario, score.controller, episode, board.seed + episode]
+                    + ["" if not math.isfinite(v) else f"{v:.6g}" for v in values]
+                )

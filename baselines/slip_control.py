@@ -1,0 +1,114 @@
+"""Traction baselines for chassis/Traction-v0: full throttle and slip ratio control (SRC).
+
+SRC (Fuse-thesis Fig. 18, DESIGN §2.2): the wheel-speed reference realising the slip target,
+V_w* = V/(1 − λ*) when driving (V_w* = V(1 + λ*) when braking, `wheel_speed_for_slip`), and
+a PI controller on V_w* − V_w per driven axle, gains by pole placement on the nominal wheel
+model (J_n/r) dV_w/dt = T/r with a double closed-loop pole at ω_n (15 rad/s, the thesis'
+simulations):
+
+    T = K_p e + K_i ∫e,  K_p = 2 ζ ω_n J_n / r,  K_i = ω_n² J_n / r,
+    J_n = J_w + (M / n_driven_wheels) r² (1 − λ*)
+
+J_n is the inertia a driven wheel feels while the tire grips (its share of the car's mass
+reflected through the radius, scaled by 1 − λ* because V = (1 − λ*) V_w): in that mode the
+torque accelerates the car, and the loop must be designed for it. The integrator is clamped to
+the motor's torque range (anti-windup), so a saturated start does not overshoot.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from envs.core.tires import wheel_speed_for_slip
+from envs.traction import SPEED_SCALE
+
+
+class FullThrottle:
+    """Every driven axle at +1 (full motor torque): the no-control reference."""
+
+    name = "full_throttle"
+    privileged = False
+
+    def __init__(self, env: Any):
+        self.n_axles = env.single_action_space.shape[0]
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        self.num_envs = num_envs
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        return np.ones((obs.shape[0], self.n_axles))
+
+    def episode_done(self, done: np.ndarray) -> None:
+        pass
+
+
+class SlipRatioControl:
+    """Batched SRC (Fuse-thesis Fig. 18): PI on wheel speed towards V_w* = V/(1 − λ*).
+
+    Args:
+        env: the (vector) env; reads the car's public data (mass, radius, wheel inertias,
+            motor torque limits, drive layout) and the control period.
+        slip_target: λ*; default the preset's nominal optimal slip `lambda_p0` (0.16 for the
+            FPEV2-Kanon, Tab. 4/9). An array (N, 1) gives each sub-env its own λ*.
+        natural_frequency: ω_n of the closed-loop double pole [rad/s] (15, thesis simulations;
+            the E-Runner test used 2, Tab. 14).
+        damping: ζ (1: double pole).
+    """
+
+    name = "src"
+    privileged = False
+
+    def __init__(self, env: Any, slip_target: float | None = None, natural_frequency: float = 15.0, damping: float = 1.0):
+        vehicle = env.vehicle
+        self.dt = env.dt
+        self.driven = vehicle.driven_axles
+        self.n_axles = len(self.driven)
+        self.slip_target = np.asarray(vehicle.lambda_p0 if slip_target is None else slip_target, dtype=np.float64)
+        if not np.all(np.abs(self.slip_target) < 0.9):
+            raise ValueError(f"slip_target={slip_target!r} is invalid: expected slip ratios in (-0.9, 0.9)")
+        if natural_frequency <= 0 or damping <= 0:
+            raise ValueError("natural_frequency and damping must be positive")
+        radius = vehicle.wheel_radius
+        self.torque_max = np.asarray(vehicle.motor_torque_max)[self.driven]
+        wheel_inertia = np.asarray(vehicle.wheel_inertia)[self.driven]
+        driven_wheels = 2 * self.n_axles
+        nominal_inertia = wheel_inertia + vehicle.mass / driven_wheels * radius**2 * (1.0 - np.abs(self.slip_target))
+        self.kp = 2.0 * damping * natural_frequency * nominal_inertia / radius
+        self.ki = natural_frequency**2 * nominal_inertia / radius
+        self.integral = np.zeros((0, self.n_axles))
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        self.integral = np.zeros((num_envs, self.n_axles))
+
+    def episode_done(self, done: np.ndarray) -> None:
+        self.integral[done] = 0.0
+
+    def slip_reference(self, info: dict[str, Any]) -> np.ndarray | float:
+        return self.slip_target
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        speed = obs[:, 0:1] * SPEED_SCALE
+        wheel = obs[:, 1 : 1 + self.n_axles] * SPEED_SCALE
+        error = wheel_speed_for_slip(speed, self.slip_reference(info)) - wheel
+        proportional = self.kp * error
+        # Anti-windup: the integral term is kept within what the motor can add to K_p e.
+        candidate = self.integral + self.ki * error * self.dt
+        self.integral = np.clip(candidate, -self.torque_max - proportional, self.torque_max - proportional)
+        self.integral = np.clip(self.integral, -self.torque_max, self.torque_max)
+        return np.clip((proportional + self.integral) / self.torque_max, -1.0, 1.0)
+
+
+class SlipRatioControlOracle(SlipRatioControl):
+    """SRC whose λ* is the true peak slip of the surface under each wheel.
+
+    Privileged: reads `info["oracle_slip_peak"]`, which no real car has. It shows how close
+    perfect knowledge of the road brings the SRC to the physical limit.
+    """
+
+    name = "src_oracle"
+    privileged = True
+
+    def slip_reference(self, info: dict[str, Any]) -> np.ndarray:
+        return np.asarray(info["oracle_slip_peak"]).reshape(-1, self.n_axles)

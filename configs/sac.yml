@@ -1,0 +1,28 @@
+# SAC hyperparameters per env id, in the rl-baselines3-zoo format (`default:` applies to env
+# ids without an entry).
+# SAC's cost is its gradient steps: one gradient step per env step runs at only ~100 steps/s
+# on 2 CPU cores. These configs therefore collect from many batched envs and take few
+# gradient steps per env step: with n_envs = 64, train_freq = 1 and gradient_steps = 4, SAC
+# makes 4 gradient steps per 64 env steps (1 per 16).
+
+default:
+  n_envs: 16
+  n_timesteps: !!float 1e5
+  policy: MlpPolicy
+  normalize: false
+
+chassis/Traction-v0:
+  n_envs: 64
+  n_timesteps: !!float 4e5
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 300000
+  learning_starts: 10000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.99
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[64, 64])"

@@ -1,0 +1,15 @@
+"""chassis-gym environments. Importing this package registers them with Gymnasium.
+
+Registration is idempotent, so the package can be imported in spawned subprocesses and
+`gym.make("envs:chassis/Traction-v0")` works.
+"""
+
+from gymnasium.envs.registration import register, registry
+
+ENVIRONMENTS = {
+    "chassis/Traction-v0": ("envs.traction:TractionEnv", "envs.traction:TractionVectorEnv"),
+}
+
+for _env_id, (_entry, _vector_entry) in ENVIRONMENTS.items():
+    if _env_id not in registry:
+        register(id=_env_id, entry_point=_entry, vector_entry_point=_vector_entry, disable_env_checker=False)

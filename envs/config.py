@@ -1,0 +1,105 @@
+"""Keyword configuration shared by the environments (DESIGN §1 Configuration).
+
+An environment declares `default_config()` (highway-env style) and named scenarios that
+override some keys; user keywords override both. Every key has a validator, so an unknown key
+or an out-of-range value fails at construction with a ValueError naming key, value and the
+allowed range or choices.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Mapping, Sequence
+
+Validator = Callable[[str, Any], Any]
+
+
+def _fail(key: str, value: Any, allowed: str) -> None:
+    raise ValueError(f"{key}={value!r} is invalid: expected {allowed}")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def number(low: float, high: float, *, low_open: bool = False, integer: bool = False) -> Validator:
+    """A finite number in [low, high] (or (low, high] with low_open)."""
+
+    def check(key: str, value: Any) -> Any:
+        ok = _is_number(value) and (value > low if low_open else value >= low) and value <= high
+        if integer:
+            ok = ok and float(value).is_integer()
+        if not ok:
+            bracket = "(" if low_open else "["
+            _fail(key, value, f"{'an integer' if integer else 'a number'} in {bracket}{low}, {high}]")
+        return int(value) if integer else float(value)
+
+    return check
+
+
+def number_or_range(low: float, high: float) -> Validator:
+    """A number, or a (lo, hi) pair drawn uniformly per episode, within [low, high]."""
+    single = number(low, high)
+
+    def check(key: str, value: Any) -> Any:
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2:
+                _fail(key, value, f"a number or a (lo, hi) pair within [{low}, {high}]")
+            lo, hi = single(key, value[0]), single(key, value[1])
+            if lo > hi:
+                _fail(key, value, "a (lo, hi) pair with lo <= hi")
+            return (lo, hi)
+        v = single(key, value)
+        return (v, v)
+
+    return check
+
+
+def choice(options: Sequence[Any]) -> Validator:
+    def check(key: str, value: Any) -> Any:
+        if value not in options:
+            _fail(key, value, f"one of {list(options)}")
+        return value
+
+    return check
+
+
+def optional(inner: Validator) -> Validator:
+    def check(key: str, value: Any) -> Any:
+        return None if value is None else inner(key, value)
+
+    return check
+
+
+def speed_window(key: str, value: Any) -> Any:
+    if value is None:
+        return None
+    if not (isinstance(value, (list, tuple)) and len(value) == 2 and all(_is_number(v) for v in value)):
+        _fail(key, value, "None or a (v_low, v_high) pair in m/s")
+    if not 0.0 <= value[0] < value[1]:
+        _fail(key, value, "0 <= v_low < v_high")
+    return (float(value[0]), float(value[1]))
+
+
+def resolve_config(
+    env_name: str,
+    defaults: Mapping[str, Any],
+    validators: Mapping[str, Validator],
+    scenarios: Mapping[str, Mapping[str, Any]],
+    kwargs: Mapping[str, Any],
+) -> dict[str, Any]:
+    """defaults ← scenario ← kwargs, each key validated. Raises ValueError on bad input."""
+    unknown = sorted(set(kwargs) - set(defaults))
+    if unknown:
+        raise ValueError(f"{env_name}: unknown keyword(s) {unknown}; allowed: {sorted(defaults)}")
+    scenario = kwargs.get("scenario", defaults["scenario"])
+    if scenario not in scenarios:
+        raise ValueError(f"{env_name}: scenario={scenario!r} is invalid: expected one of {sorted(scenarios)}")
+    merged = {**defaults, **scenarios[scenario], **kwargs}
+    resolved = {}
+    for key, value in merged.items():
+        try:
+            resolved[key] = validators[key](key, value)
+        except ValueError as err:
+            raise ValueError(f"{env_name}: {err}") from None
+    return resolved

@@ -1,0 +1,1 @@
+"""Physics only: pure, batched numpy functions (leading axis = environment). No gymnasium."""

@@ -1,0 +1,673 @@
+"""chassis/Traction-v0: all-out straight-line acceleration with in-wheel motors."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from envs.config import choice, number, number_or_range, optional, resolve_config, speed_window
+from envs.core import longitudinal as lon
+from envs.core import rng
+from envs.core.presets import VehicleParams, vehicle_from_config
+from envs.core.roads import SLIP_PEAK, SURFACES, RoadBatch, Surface, resolve_surface, surface_at
+from envs.core.tires import slip_ratio
+
+GRAVITY = lon.GRAVITY
+#: Speed scale of the observation [m/s]: the scenarios run between 2 and 20 m/s.
+SPEED_SCALE = 20.0
+#: Integration step of the physical-limit rollout [s].
+ORACLE_DT = 0.02
+#: Uniform draws per reset and environment (always the same count, so streams stay aligned).
+RESET_DRAWS = 6
+METRICS = (
+    "mean_accel",
+    "time_to_target",
+    "traction_efficiency",
+    "peak_slip",
+    "oracle_mean_accel",
+    "oracle_time_to_target",
+    "limit_ratio",
+)
+
+#: Default scenario surfaces and weights: mostly surfaces where the road, not the motor, limits
+#: the FPEV2-Kanon (its motors give ≈1.7 kN per wheel < μN on dry asphalt or cobblestone).
+DEFAULT_SURFACES = ("dry_asphalt", "dry_cobblestone", "wet_asphalt", "wet_cobblestone", "snow", "ice")
+DEFAULT_SURFACE_WEIGHTS = (0.1, 0.1, 0.2, 0.2, 0.2, 0.2)
+LOW_MU_SURFACES = ("wet_cobblestone", "snow", "ice")
+
+
+def default_config() -> dict[str, Any]:
+    """Every keyword of Traction-v0 with its default (the `default` scenario)."""
+    return {
+        "scenario": "default",
+        "vehicle": "fpev2_kanon",
+        "vehicle_params": None,
+        "drive": None,
+        "surface": DEFAULT_SURFACES,
+        "surface_weights": DEFAULT_SURFACE_WEIGHTS,
+        "friction_map": None,
+        "patch_probability": 0.5,
+        "patch_surfaces": LOW_MU_SURFACES,
+        "patch_start": (3.0, 15.0),
+        "patch_length": (3.0, 10.0),
+        "v_initial": (2.0, 6.0),
+        "duration": 3.0,
+        "policy_frequency": 500,
+        "simulation_frequency": 500,
+        "speed_window": None,
+        "speed_noise_std": 0.0,
+        "accel_noise_std": 0.0,
+        "action_rate_weight": 0.0,
+    }
+
+
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "default": {},
+    # Fuse-thesis Tab. 15: E-Runner, front-wheel drive, mean acceleration from 10 to 15 m/s.
+    "tab15": {
+        "vehicle": "e_runner",
+        "drive": "fwd",
+        "surface": "e_runner_track",
+        "surface_weights": None,
+        "patch_probability": 0.0,
+        "v_initial": 10.0,
+        "duration": 2.5,
+        "speed_window": (10.0, 15.0),
+        # [assumed] the in-wheel motor controller's rate in the test (1 ms, typical of the
+        # lab's drives); the thesis' SRC gains need it (at 5 ms they ring on this car).
+        "policy_frequency": 1000,
+        "simulation_frequency": 1000,
+    },
+}
+
+
+def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """Validated configuration of Traction-v0 (defaults ← scenario ← kwargs)."""
+    kwargs = dict(kwargs)
+    if "surface" in kwargs and "surface_weights" not in kwargs:
+        kwargs["surface_weights"] = None  # the default weights belong to the default list
+    return resolve_config("Traction-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+
+
+def _surface_list(key: str, value: Any) -> tuple:
+    items = value if isinstance(value, (list, tuple)) else (value,)
+    if len(items) == 0:
+        raise ValueError(f"{key}={value!r} is invalid: expected a surface name, a number mu_max, or a list of them")
+    for item in items:
+        if isinstance(item, Surface):
+            continue
+        if isinstance(item, str):
+            if item not in SURFACES:
+                raise ValueError(f"{key}={value!r} is invalid: unknown surface {item!r}, choose from {sorted(SURFACES)}")
+        elif not (isinstance(item, (int, float)) and not isinstance(item, bool) and 0.0 < item <= 2.0):
+            raise ValueError(f"{key}={value!r} is invalid: {item!r} is neither a surface name nor a mu_max in (0, 2]")
+    return tuple(items)
+
+
+def _weights(key: str, value: Any) -> Any:
+    if value is None:
+        return None
+    if not (isinstance(value, (list, tuple)) and len(value) > 0 and all(isinstance(w, (int, float)) and w >= 0 for w in value)):
+        raise ValueError(f"{key}={value!r} is invalid: expected None or a list of non-negative weights")
+    if sum(value) <= 0:
+        raise ValueError(f"{key}={value!r} is invalid: the weights must not all be zero")
+    return tuple(float(w) for w in value)
+
+
+def _friction_map(key: str, value: Any) -> Any:
+    if value is None:
+        return None
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"{key}={value!r} is invalid: expected a list of (x_start, x_end, surface_or_mu)")
+    patches = []
+    for entry in value:
+        ok = isinstance(entry, (list, tuple)) and len(entry) == 3
+        ok = ok and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in entry[:2])
+        if not ok or not entry[0] < entry[1]:
+            raise ValueError(f"{key}={value!r} is invalid: each entry must be (x_start, x_end, surface_or_mu) with x_start < x_end")
+        _surface_list(key, entry[2])
+        patches.append((float(entry[0]), float(entry[1]), entry[2]))
+    return tuple(patches)
+
+
+def _vehicle_params(key: str, value: Any) -> Any:
+    if value is not None and not isinstance(value, dict):
+        raise ValueError(f"{key}={value!r} is invalid: expected None or a dict of VehicleParams fields")
+    return value
+
+
+VALIDATORS = {
+    "scenario": choice(tuple(SCENARIOS)),
+    "vehicle": choice(("fpev2_kanon", "e_runner")),
+    "vehicle_params": _vehicle_params,
+    "drive": optional(choice(("4wd", "fwd", "rwd"))),
+    "surface": _surface_list,
+    "surface_weights": _weights,
+    "friction_map": _friction_map,
+    "patch_probability": number(0.0, 1.0),
+    "patch_surfaces": _surface_list,
+    "patch_start": number_or_range(0.0, 1000.0),
+    "patch_length": number_or_range(0.0, 1000.0),
+    "v_initial": number_or_range(0.0, 40.0),
+    "duration": number(0.01, 600.0),
+    "policy_frequency": number(1, 10000, integer=True),
+    "simulation_frequency": number(1, 100000, integer=True),
+    "speed_window": speed_window,
+    "speed_noise_std": number(0.0, 10.0),
+    "accel_noise_std": number(0.0, 10.0),
+    "action_rate_weight": number(0.0, 1e3),
+}
+
+
+@dataclass
+class SpeedWindow:
+    """Start and end of the metric's speed window for a batch (crossing times interpolated)."""
+
+    t_start: np.ndarray
+    v_start: np.ndarray
+    t_end: np.ndarray
+    v_end: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int) -> "SpeedWindow":
+        return cls(*(np.full(n, np.nan) for _ in range(4)))
+
+    def reset(self, index: np.ndarray, speed: np.ndarray, low: float) -> None:
+        started = speed >= low
+        self.t_start[index] = np.where(started, 0.0, np.nan)
+        self.v_start[index] = np.where(started, speed, np.nan)
+        self.t_end[index] = np.nan
+        self.v_end[index] = np.nan
+
+    def update(self, t_prev: np.ndarray, v_prev: np.ndarray, v_new: np.ndarray, dt: float, low: float, high: float) -> None:
+        rise = np.maximum(v_new - v_prev, 1e-12)
+        start = np.isnan(self.t_start) & (v_new >= low)
+        self.t_start = np.where(start, t_prev + dt * (low - v_prev) / rise, self.t_start)
+        self.v_start = np.where(start, low, self.v_start)
+        end = ~np.isnan(self.t_start) & np.isnan(self.t_end) & (v_new >= high)
+        self.t_end = np.where(end, t_prev + dt * (high - v_prev) / rise, self.t_end)
+        self.v_end = np.where(end, high, self.v_end)
+
+    def result(self, index: np.ndarray, t: np.ndarray, v: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(mean acceleration, time from window start to end or NaN) for rows `index`."""
+        t_start, v_start = self.t_start[index], self.v_start[index]
+        never = np.isnan(t_start)  # never reached the window: mean over the run
+        t_start = np.where(never, 0.0, t_start)
+        v_start = np.where(never, v0, v_start)
+        reached = ~np.isnan(self.t_end[index])
+        t_end = np.where(reached, self.t_end[index], t)
+        v_end = np.where(reached, self.v_end[index], v)
+        mean = (v_end - v_start) / np.maximum(t_end - t_start, 1e-9)
+        return mean, np.where(reached, t_end - t_start, np.nan)
+
+
+class TractionTask:
+    """Batched task logic of Traction-v0; the single env is a batch of one.
+
+    Owns the physics state (envs.core), the scenario draws, sensors, reward and metrics.
+    """
+
+    def __init__(self, num_envs: int, config: dict[str, Any]):
+        self.num_envs = num_envs
+        self.config = config
+        vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
+        if config["drive"] is not None:
+            vehicle = vehicle.with_drive(config["drive"])
+        self.vehicle: VehicleParams = vehicle
+        self.arrays = lon.VehicleArrays.from_params(vehicle)
+        self.driven = vehicle.driven_axles
+        self.n_axles = len(self.driven)
+        self.axle_select = np.eye(2)[self.driven]  # (A, 2): action column → wheel column
+        if config["simulation_frequency"] % config["policy_frequency"]:
+            raise ValueError(
+                f"simulation_frequency={config['simulation_frequency']} must be a multiple of "
+                f"policy_frequency={config['policy_frequency']}"
+            )
+        self.dt = 1.0 / config["policy_frequency"]
+        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
+        self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
+        self.window = config["speed_window"] or (-np.inf, np.inf)
+
+        lp0 = vehicle.lambda_p0
+        self.surfaces = [resolve_surface(s, lp0) for s in config["surface"]]
+        weights = config["surface_weights"] or (1.0,) * len(self.surfaces)
+        if len(weights) != len(self.surfaces):
+            raise ValueError(f"surface_weights has {len(weights)} entries for {len(self.surfaces)} surfaces")
+        self.surface_cdf = np.cumsum(weights) / np.sum(weights)
+        self.surface_table = np.stack([s.vector for s in self.surfaces])
+        self.patch_table = np.stack([resolve_surface(s, lp0).vector for s in config["patch_surfaces"]])
+        fixed = config["friction_map"]
+        self.fixed_patches = None if fixed is None else [(a, b, resolve_surface(s, lp0)) for a, b, s in fixed]
+        n_patches = len(fixed) if fixed is not None else 1
+
+        self.state = lon.LongitudinalState.zeros(num_envs)
+        self.road = RoadBatch.empty(num_envs, n_patches)
+        self.streams = rng.seed_states(np.arange(num_envs))
+        self.steps = np.zeros(num_envs, dtype=np.int64)
+        self.prev_action = np.zeros((num_envs, self.n_axles))
+        self.speed0 = np.zeros(num_envs)
+        self.sum_force = np.zeros(num_envs)
+        self.sum_capacity = np.zeros(num_envs)
+        self.peak_slip = np.zeros(num_envs)
+        self.car_window = SpeedWindow.empty(num_envs)
+        self.oracle_mean_accel = np.zeros(num_envs)
+        self.oracle_time_to_target = np.zeros(num_envs)
+        self.obs = np.zeros((num_envs, 2 + 3 * self.n_axles), dtype=np.float32)
+        self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
+        self.last: lon.StepRecord | None = None
+        self._noisy = config["speed_noise_std"] > 0 or config["accel_noise_std"] > 0
+
+    # ---------------------------------------------------------------- reset
+    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
+        self.streams[index] = rng.seed_states(seeds)
+
+    def reset(self, index: np.ndarray) -> None:
+        """Draw new episodes for rows `index` from their own streams."""
+        cfg = self.config
+        self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
+        pick = np.minimum(np.searchsorted(self.surface_cdf, u[:, 0], side="right"), len(self.surfaces) - 1)
+        self.road.base[index] = self.surface_table[pick]
+        if self.fixed_patches is not None:
+            for k, (x_start, x_end, surface) in enumerate(self.fixed_patches):
+                self.road.patch_start[index, k] = x_start
+                self.road.patch_end[index, k] = x_end
+                self.road.patch[index, k] = surface.vector
+        else:
+            present = u[:, 2] < cfg["patch_probability"]
+            patch_pick = np.minimum((u[:, 3] * len(self.patch_table)).astype(int), len(self.patch_table) - 1)
+            start = _draw(cfg["patch_start"], u[:, 4])
+            self.road.patch_start[index, 0] = start
+            self.road.patch_end[index, 0] = np.where(present, start + _draw(cfg["patch_length"], u[:, 5]), start)
+            self.road.patch[index, 0] = self.patch_table[patch_pick]
+
+        self.road.refresh_families()
+        speed = _draw(cfg["v_initial"], u[:, 1])
+        self.state.set_rolling(index, speed, self.arrays.radius)
+        self.speed0[index] = speed
+        self.steps[index] = 0
+        self.prev_action[index] = 0.0
+        self.sum_force[index] = 0.0
+        self.sum_capacity[index] = 0.0
+        self.peak_slip[index] = 0.0
+        self.car_window.reset(index, speed, self.window[0])
+        road = self.road.take(index)
+        position = self.state.position[index][:, None] + self.arrays.axle_offset
+        self.slip_peak[index] = surface_at(road, position)[..., SLIP_PEAK][:, self.driven]
+        self.oracle_mean_accel[index], self.oracle_time_to_target[index] = self._oracle(road, speed)
+        self._observe(index, np.zeros(len(index)), reset=True)
+
+    def _oracle(self, road: RoadBatch, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Physical limit of the episodes starting now: (mean accel, time to target).
+
+        The limit car's trajectory does not depend on the actions, so it is integrated at
+        reset over the whole episode (Heun, ORACLE_DT ≈ 20 ms: within 0.3 % of a 0.5 ms
+        reference, tested) with the same metric window as the car.
+        """
+        duration = self.max_steps * self.dt
+        n_steps = max(1, int(np.ceil(duration / ORACLE_DT - 1e-9)))
+        dt = duration / n_steps
+        n = speed.shape[0]
+        ideal = lon.IdealState(np.zeros(n), speed.copy(), np.zeros(n))
+        window = SpeedWindow.empty(n)
+        rows = np.arange(n)
+        window.reset(rows, speed, self.window[0])
+        for k in range(n_steps):  # loop over time, not environments
+            before = ideal.speed
+            lon.ideal_step(ideal, road, self.arrays, dt)
+            window.update(np.full(n, k * dt), before, ideal.speed, dt, *self.window)
+        return window.result(rows, np.full(n, duration), ideal.speed, speed)
+
+    # ---------------------------------------------------------------- step
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows by one control period; returns (obs, reward, truncated, components)."""
+        action = np.minimum(np.maximum(action, -1.0), 1.0)
+        command = (action @ self.axle_select) * self.arrays.torque_max
+        speed_prev = self.state.speed
+        t_prev = self.steps * self.dt
+        record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
+        self.last = record
+        self.steps += 1
+        if self.config["speed_window"] is not None:
+            low, high = self.window
+            self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, low, high)
+
+        driven = self.axle_select.sum(axis=0)
+        self.sum_force += record.tire_force @ driven
+        self.sum_capacity += (record.mu_max * record.normal_load) @ driven
+        self.peak_slip = np.maximum(self.peak_slip, np.maximum.reduce(np.abs(record.slip) * driven, axis=1))
+
+        accel_term = record.mean_accel / GRAVITY
+        weight = self.config["action_rate_weight"]
+        rate_term = -weight * np.add.reduce(np.square(action - self.prev_action), axis=1) if weight else np.zeros(self.num_envs)
+        self.prev_action = action
+        self.slip_peak = record.slip_peak[:, self.driven]
+        self._observe(slice(None), record.mean_accel)
+        truncated = self.steps >= self.max_steps
+        return self.obs, accel_term + rate_term, truncated, {"reward_accel": accel_term, "reward_action_rate": rate_term}
+
+    def _observe(self, index: Any, accel: np.ndarray, reset: bool = False) -> None:
+        """Sensors → scaled observation rows (speeds, accelerometer, slips, previous action).
+
+        Noise is drawn for all rows on steps; the observation returned by reset is noise-free.
+        """
+        speed = self.state.speed[index]
+        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven]
+        accel = np.asarray(accel, dtype=np.float64)
+        if self._noisy and not reset:
+            self.streams, z = rng.normal(self.streams, 2 + self.n_axles)
+            speed = speed + self.config["speed_noise_std"] * z[:, 0]
+            wheel = wheel + self.config["speed_noise_std"] * z[:, 2:]
+            accel = accel + self.config["accel_noise_std"] * z[:, 1]
+        n = self.n_axles
+        obs = self.obs
+        obs[index, 0] = speed / SPEED_SCALE
+        obs[index, 1 : 1 + n] = wheel / SPEED_SCALE
+        obs[index, 1 + n] = accel / GRAVITY
+        obs[index, 2 + n : 2 + 2 * n] = slip_ratio(wheel, speed[:, None])
+        obs[index, 2 + 2 * n :] = self.prev_action[index]
+
+    # ---------------------------------------------------------------- metrics
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals (driven axles) for plots: not seen by controllers."""
+        wheel = self.arrays.radius * self.state.wheel_speed[:, self.driven]
+        return {
+            "time": self.steps * self.dt,
+            "position": self.state.position.copy(),
+            "speed": self.state.speed.copy(),
+            "wheel_speed": wheel,
+            "slip": slip_ratio(wheel, self.state.speed[:, None]),
+            "motor_torque": self.state.motor_torque[:, self.driven].copy(),
+        }
+
+    def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
+        """Reward-independent metrics in physical units for rows `index` (episode end)."""
+        t = self.steps[index] * self.dt
+        mean, time_to = self.car_window.result(index, t, self.state.speed[index], self.speed0[index])
+        ideal_mean = self.oracle_mean_accel[index]
+        return {
+            "mean_accel": mean,
+            "time_to_target": time_to,
+            "traction_efficiency": self.sum_force[index] / np.maximum(self.sum_capacity[index], 1e-9),
+            "peak_slip": self.peak_slip[index].copy(),
+            "oracle_mean_accel": ideal_mean,
+            "oracle_time_to_target": self.oracle_time_to_target[index],
+            "limit_ratio": mean / np.where(np.abs(ideal_mean) > 1e-9, ideal_mean, np.nan),
+        }
+
+
+def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
+    low, high = bounds
+    return low + (high - low) * u
+
+
+def _check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
+    array = np.asarray(action, dtype=np.float64)
+    if array.shape != shape:
+        try:
+            array = array.reshape(shape)
+        except ValueError:
+            raise ValueError(f"action has shape {np.shape(action)}, expected {shape}") from None
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"action contains NaN or inf: {array}")
+    return array
+
+
+class TractionEnv(gym.Env):
+    """
+    ## Description
+
+    All-out straight-line acceleration of an in-wheel-motor electric car (Fuse-thesis §3,
+    DESIGN §2.1–2.2). The agent commands the torque of each driven axle; how much of it the
+    road takes depends on the wheel's slip ratio λ = (V_w − V)/max(|V_w|, |V|) (eq. 2-15) and
+    the surface's λ-μ curve, which the agent does not observe. Too little torque wastes grip,
+    too much spins the wheel past the peak of the curve. The thesis' answer is slip ratio
+    control (SRC: hold λ at the optimum, Fig. 18), shipped as the `src` baseline.
+
+    Physics (envs.core): per-wheel rotational dynamics J ω̇ = T − r μ(λ)N, motor torque and
+    power limits with a first-order lag, load transfer (eqs. 4-4, 4-5), driving resistance
+    a + b|V| + cV² (eq. 3-5), a friction map μmax(X) looked up under each axle (a patch reaches
+    the front axle first). Surfaces are the Burckhardt library (dry/wet asphalt, dry/wet
+    cobblestone, snow, ice), Magic Formula curves for a plain number μmax (peak at the car's
+    λp0), and the E-Runner track curve calibrated to Tab. 15 (docs/calibration.md).
+
+    On high-μ surfaces the FPEV2-Kanon is motor-limited (500 N m / 0.302 m ≈ 1.66 kN per wheel
+    < μN ≈ 2.4 kN on dry asphalt), so full throttle is already optimal there. The `default`
+    scenario therefore draws mostly surfaces where the road is the limit (wet asphalt, wet
+    cobblestone, snow, ice: weight 0.8; dry asphalt and dry cobblestone: 0.2).
+
+    ## Action Space
+
+    `Box(-1, 1, (A,), float32)`, A = number of driven axles (2 for the FPEV2-Kanon's 4WD, 1 for
+    the E-Runner's FWD): the torque of both wheels of each driven axle (front first) as a
+    fraction of the motor's torque limit; negative values brake (regeneration). Values outside
+    [−1, 1] are clipped; NaN or inf raise `ValueError`. The motor then limits the torque to
+    P_max/|ω| and fades it near its maximum speed, with a 5 ms lag.
+
+    ## Observation Space
+
+    `Box(-inf, inf, (2 + 3A,), float32)`; what the car's sensors give (optional Gaussian noise),
+    never the surface:
+
+    | Index        | Observation                                   | Unit  | Scaling |
+    |--------------|-----------------------------------------------|-------|---------|
+    | 0            | vehicle speed V                               | m/s   | / 20    |
+    | 1 … A        | wheel speed r·ω of each driven axle           | m/s   | / 20    |
+    | A + 1        | longitudinal acceleration (accelerometer, mean over the control period) | m/s² | / 9.81 |
+    | A + 2 … 2A+1 | slip ratio of each driven axle, from the measured speeds | –  | 1 |
+    | 2A + 2 … 3A+1| previous (clipped) action                     | –     | 1       |
+
+    ## Rewards
+
+    Per step: the mean longitudinal acceleration over the step divided by g
+    (`info["reward_accel"]`), so the return times g·dt is the speed gained; minus
+    `action_rate_weight`·‖a_t − a_{t−1}‖² (`info["reward_action_rate"]`, default weight 0).
+
+    ## Starting State
+
+    X = 0, speed drawn from `v_initial`, wheels rolling freely (λ = 0), motor torque 0. The
+    surface is drawn from `surface` (weights `surface_weights`); unless `friction_map` is given,
+    with probability `patch_probability` a patch of a `patch_surfaces` surface starts
+    `patch_start` m ahead of the CG and is `patch_length` m long.
+
+    ## Episode End
+
+    Truncation after `duration` seconds (`duration × policy_frequency` steps). No termination.
+    At the last step `info["episode_metrics"]` holds, in physical units:
+    `mean_accel` (m/s², over `speed_window` when set, interpolating the crossing times; else
+    ΔV/duration), `time_to_target` (s from the window's low to its high speed, NaN if not
+    reached or no window), `traction_efficiency` (Σ F_x / Σ μmax N over the driven wheels and
+    steps), `peak_slip` (max |λ| of the driven wheels), `oracle_mean_accel` and
+    `oracle_time_to_target` of the physical limit, and `limit_ratio = mean_accel /
+    oracle_mean_accel`. The limit is a point-mass copy of the car driven alongside from the same
+    start: every driven wheel delivers min(μmax N, motor torque limit at V/r ÷ r) at every
+    instant, with load transfer solved for that force, minus the driving resistance.
+
+    `info` at every step also holds `dt` and, privileged and labelled so, `oracle_slip_peak`
+    (the true peak slip under each driven wheel, used only by the `src_oracle` baseline).
+
+    ## Arguments
+
+    | Keyword | Default | Meaning |
+    |---|---|---|
+    | `scenario` | `"default"` | `"default"` (FPEV2-Kanon, random surface and patch, 2–6 m/s start, 3 s) or `"tab15"` (E-Runner FWD from 10 m/s, window 10→15 m/s, 2.5 s) |
+    | `vehicle` | `"fpev2_kanon"` | preset: `"fpev2_kanon"`, `"e_runner"` |
+    | `vehicle_params` | `None` | dict overriding `VehicleParams` fields, e.g. `{"mass": 900}` |
+    | `drive` | preset | `"4wd"`, `"fwd"`, `"rwd"` |
+    | `surface` | library mix | surface name, number μmax, or list of them drawn per episode |
+    | `surface_weights` | see above | draw weights for a `surface` list (`None`: uniform) |
+    | `friction_map` | `None` | fixed patches `[(x_start, x_end, surface_or_mu), …]` in m along the road (replaces the random patch) |
+    | `patch_probability` | 0.5 | chance of a random low-μ patch per episode |
+    | `patch_surfaces` | wet cobblestone, snow, ice | surfaces of the random patch |
+    | `patch_start`, `patch_length` | (3, 15), (3, 10) | m, number or (lo, hi) range |
+    | `v_initial` | (2, 6) | initial speed in m/s, number or (lo, hi) range |
+    | `duration` | 3.0 | episode length in s |
+    | `policy_frequency` | 100 | control rate in Hz |
+    | `simulation_frequency` | 100 | physics rate in Hz (a multiple of `policy_frequency`; the semi-implicit wheel update is accurate at 10 ms, see `envs/core/longitudinal.py`) |
+    | `speed_window` | `None` | (v_low, v_high) m/s window of `mean_accel` and `time_to_target` |
+    | `speed_noise_std` | 0 | Gaussian noise on measured speeds in m/s |
+    | `accel_noise_std` | 0 | Gaussian noise on the accelerometer in m/s² |
+    | `action_rate_weight` | 0 | weight of the action-rate penalty |
+
+    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
+
+    ## Vectorized environment
+
+    `gym.make_vec("chassis/Traction-v0", num_envs=N, vectorization_mode="vector_entry_point")`
+    returns `TractionVectorEnv`: the same batched core with N rows, same-step autoreset
+    (`info["final_obs"]`, `info["final_info"]["episode_metrics"]`). Sub-env i reset with seed
+    s behaves exactly like this env reset with seed s + i. `agents.vec_env.SB3VecEnv` adapts it
+    for stable-baselines3.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
+        self.config = make_config(kwargs)
+        self.task = TractionTask(1, self.config)
+        self.render_mode = render_mode
+        n = self.task.n_axles
+        self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (2 + 3 * n,), np.float32)
+        self._index = np.zeros(1, dtype=np.int64)
+        self._needs_seed = True
+
+    @property
+    def vehicle(self) -> VehicleParams:
+        return self.task.vehicle
+
+    @property
+    def dt(self) -> float:
+        return self.task.dt
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        if seed is not None or self._needs_seed:
+            first = seed if seed is not None else int(self.np_random.integers(2**62))
+            self.task.seed(self._index, np.array([first]))
+            self._needs_seed = False
+        self.task.reset(self._index)
+        return self.task.obs[0].copy(), self._step_info()
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
+        action = _check_action(action, (1, self.task.n_axles))
+        obs, reward, truncated, parts = self.task.step(action)
+        info = self._step_info()
+        info["reward_accel"] = float(parts["reward_accel"][0])
+        info["reward_action_rate"] = float(parts["reward_action_rate"][0])
+        if truncated[0]:
+            info["episode_metrics"] = {k: float(v[0]) for k, v in self.task.episode_metrics(self._index).items()}
+        return obs[0].copy(), float(reward[0]), False, bool(truncated[0]), info
+
+    def _step_info(self) -> dict[str, Any]:
+        return {"dt": self.task.dt, "oracle_slip_peak": self.task.slip_peak[0].copy()}
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        from envs.render_traction import render_frame
+
+        return render_frame(self.task, 0)
+
+
+class TractionVectorEnv(VectorEnv):
+    """Native batched Traction-v0 (see `TractionEnv` for the task). Same-step autoreset."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25, "autoreset_mode": AutoresetMode.SAME_STEP}
+
+    def __init__(self, num_envs: int = 1, render_mode: str | None = None, **kwargs: Any):
+        if not (isinstance(num_envs, int) and num_envs >= 1):
+            raise ValueError(f"num_envs={num_envs!r} is invalid: expected an integer >= 1")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
+        self.config = make_config(kwargs)
+        self.num_envs = num_envs
+        self.render_mode = render_mode
+        self.task = TractionTask(num_envs, self.config)
+        n = self.task.n_axles
+        self.single_action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, (2 + 3 * n,), np.float32)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self._all = np.arange(num_envs)
+        self._seeded = False
+
+    @property
+    def vehicle(self) -> VehicleParams:
+        return self.task.vehicle
+
+    @property
+    def dt(self) -> float:
+        return self.task.dt
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        if seed is not None:
+            seeds = np.asarray(seed if isinstance(seed, (list, tuple, np.ndarray)) else seed + self._all, dtype=np.int64)
+            if seeds.shape != (self.num_envs,):
+                raise ValueError(f"seed list has {seeds.size} entries for {self.num_envs} envs")
+            self.task.seed(self._all, seeds)
+            self._seeded = True
+        elif not self._seeded:
+            self.task.seed(self._all, np.random.SeedSequence().generate_state(1, np.uint64)[0] + self._all)
+            self._seeded = True
+        self.task.reset(self._all)
+        return self.task.obs.copy(), self._step_info()
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        actions = _check_action(actions, (self.num_envs, self.task.n_axles))
+        obs, reward, truncated, parts = self.task.step(actions)
+        info = self._step_info()
+        for key, value in parts.items():
+            info[key] = value
+            info["_" + key] = np.ones(self.num_envs, dtype=bool)
+        done = np.flatnonzero(truncated)
+        if done.size:
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i, row in zip(done, obs[done]):  # only on episode ends: object array by contract
+                final_obs[i] = row.copy()
+            metrics = self.task.episode_metrics(done)
+            mask = np.zeros(self.num_envs, dtype=bool)
+            mask[done] = True
+            final_metrics: dict[str, np.ndarray] = {}
+            for key, value in metrics.items():
+                full = np.full(self.num_envs, np.nan)
+                full[done] = value
+                final_metrics[key], final_metrics["_" + key] = full, mask
+            info["final_obs"], info["_final_obs"] = final_obs, mask
+            info["final_info"] = {"episode_metrics": final_metrics, "_episode_metrics": mask}
+            info["_final_info"] = mask
+            self.task.reset(done)
+            obs = self.task.obs
+        terminated = np.zeros(self.num_envs, dtype=bool)
+        return obs.copy(), reward.astype(np.float64), terminated, truncated.copy(), info
+
+    def _step_info(self) -> dict[str, Any]:
+        ones = np.ones(self.num_envs, dtype=bool)
+        return {
+            "dt": np.full(self.num_envs, self.task.dt),
+            "_dt": ones,
+            "oracle_slip_peak": self.task.slip_peak.copy(),
+            "_oracle_slip_peak": ones,
+        }
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals of every sub-env now (for plots; not an observation)."""
+        return self.task.trace_signals()
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        if self.render_mode != "rgb_array":
+            return None
+        from envs.render_traction import render_frame
+
+        return tuple(render_frame(self.task, i) for i in range(self.num_envs))

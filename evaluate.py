@@ -1,0 +1,107 @@
+"""Score controllers on the same seeded episodes: baselines, trained agents, physical limit.
+
+    python evaluate.py --env chassis/Traction-v0 --controllers src,full_throttle \\
+        --agent ppo=logs/ppo/chassis_Traction-v0_1 --episodes 64 --seed 1000 --out results/traction
+
+Writes OUT/scoreboard.csv (one row per episode: env_id, scenario, controller, episode, seed,
+then the env's metrics), OUT/scoreboard.md (mean ± std per controller and the physical
+limit) and PNG plots. Every input is checked before anything runs; on an error one line is
+printed, the exit status is non-zero and nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+import gymnasium as gym
+
+import envs  # noqa: F401  (registers the environments)
+from agents.cli import CliError, StoreDict
+from agents.scoreboard import ControllerFactory, markdown, run_scoreboard, write_scoreboard
+from baselines import baseline_names, make_baseline
+
+DEFAULT_ENV = "chassis/Traction-v0"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", default=DEFAULT_ENV, help="environment id (default: %(default)s)")
+    parser.add_argument("--controllers", default="all", help="comma-separated baseline names, 'all' (default) or 'none'")
+    parser.add_argument("--agent", action="append", default=[], metavar="NAME=PATH", help="a trained agent: run folder or model .zip (repeatable)")
+    parser.add_argument("--episodes", type=int, default=32, help="episodes per controller (default: %(default)s)")
+    parser.add_argument("--seed", type=int, default=1000, help="seed of episode 0; episode k uses seed+k (default: %(default)s)")
+    parser.add_argument("--scenario", default=None, help="env scenario (shorthand for --env-kwargs scenario:'NAME')")
+    parser.add_argument("--env-kwargs", nargs="+", action=StoreDict, default={}, metavar="KEY:VALUE", help="env keywords as Python literals, e.g. surface:'snow'")
+    parser.add_argument("--out", default="results", help="output folder (default: %(default)s)")
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("--device", default="cpu", help="torch device for agents (default: %(default)s)")
+    return parser
+
+
+def controller_factories(env_id: str, names: str, agents: list[str], device: str) -> list[tuple[str, ControllerFactory]]:
+    """Resolve --controllers and --agent into factories; CliError on anything unknown or missing."""
+    from agents.sb3 import load_agent
+
+    available = baseline_names(env_id)
+    if names == "all":
+        chosen = available
+    elif names == "none":
+        chosen = []
+    else:
+        chosen = [n.strip() for n in names.split(",") if n.strip()]
+    factories: list[tuple[str, ControllerFactory]] = []
+    for name in chosen:
+        if name not in available:
+            raise CliError(f"unknown controller {name!r} for {env_id}; available: {', '.join(available) or 'none'}")
+        factories.append((name, lambda venv, n=name: make_baseline(env_id, n, venv)))
+    for spec in agents:
+        label, sep, path = spec.partition("=")
+        if not sep or not label or not path:
+            raise CliError(f"--agent expects NAME=PATH, got {spec!r}")
+        try:
+            agent = load_agent(label, path, device=device)
+        except (FileNotFoundError, ValueError) as err:
+            raise CliError(f"agent {label!r}: {err}") from None
+        factories.append((label, lambda venv, a=agent: a))
+    names_seen = [n for n, _ in factories]
+    if len(set(names_seen)) != len(names_seen):
+        raise CliError(f"controller names must be unique, got {names_seen}")
+    if not factories:
+        raise CliError("nothing to evaluate: give --controllers or --agent")
+    return factories
+
+
+def check_env(env_id: str, env_kwargs: dict[str, Any]) -> None:
+    """Build the env once so bad ids and keywords fail before any work."""
+    if env_id not in gym.registry:
+        raise CliError(f"unknown env id {env_id!r}; registered chassis envs: {', '.join(envs.ENVIRONMENTS)}")
+    try:
+        gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **env_kwargs).close()
+    except (ValueError, TypeError) as err:
+        raise CliError(f"invalid env kwargs for {env_id}: {err}") from None
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    env_kwargs = dict(args.env_kwargs)
+    if args.scenario is not None:
+        env_kwargs["scenario"] = args.scenario
+    try:
+        if args.episodes < 1:
+            raise CliError(f"--episodes must be >= 1, got {args.episodes}")
+        check_env(args.env, env_kwargs)
+        factories = controller_factories(args.env, args.controllers, args.agent, args.device)
+        board = run_scoreboard(args.env, factories, args.episodes, args.seed, env_kwargs, record=not args.no_plots)
+        write_scoreboard(board, args.out, plots=not args.no_plots)
+    except CliError as err:
+        print(f"evaluate.py: error: {err}", file=sys.stderr)
+        return 2
+    print(markdown(board))
+    print(f"wrote {args.out}/scoreboard.csv, scoreboard.md{'' if args.no_plots else ' and plots'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Maintenance scripts (calibration) — not imported by the environments."""

@@ -1,0 +1,225 @@
+"""Train a PPO or SAC agent on a chassis-gym env, then score it against the baselines.
+
+    python train.py                                   # PPO on chassis/Traction-v0, short budget
+    python train.py --algo sac -n 200000 --seed 3 -P
+    python train.py --env-kwargs surface:'snow' duration:2.0
+    python train.py --resume logs/ppo/chassis_Traction-v0_1 -n 1000000
+
+Flags follow rl-baselines3-zoo. Hyperparameters come from configs/<algo>.yml keyed by env id.
+The env runs as one native batched vector env behind an SB3 VecEnv adapter. A run folder
+LOG/<algo>/<env>_<k>/ receives config.yml (the resolved configuration), model.zip and
+vecnormalize.pkl (final), best_model.zip and best_vecnormalize.pkl (best periodic evaluation),
+TensorBoard logs (when tensorboard is installed) and the final scoreboard. Every file is
+written atomically; Ctrl-C saves a checkpoint that --resume continues.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+import envs  # noqa: F401  (registers the environments)
+from agents.cli import CliError, StoreDict
+
+DEFAULT_ENV = "chassis/Traction-v0"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="algorithm (default: %(default)s)")
+    parser.add_argument("--env", default=DEFAULT_ENV, help="environment id (default: %(default)s)")
+    parser.add_argument("-n", "--n-timesteps", type=int, default=-1, help="total timesteps (default: the config's n_timesteps)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the agent and of training env 0; env i uses seed+i (default: %(default)s)")
+    parser.add_argument("--n-envs", type=int, default=-1, help="batched envs (default: the config's n_envs)")
+    parser.add_argument("-c", "--conf-file", default=None, help="hyperparameter YAML (default: configs/<algo>.yml)")
+    parser.add_argument("--env-kwargs", nargs="+", action=StoreDict, default={}, metavar="KEY:VALUE", help="env keywords as Python literals, e.g. surface:'snow'")
+    parser.add_argument("--eval-freq", type=int, default=50_000, help="evaluate every N timesteps and keep the best model; <= 0 disables (default: %(default)s)")
+    parser.add_argument("--eval-episodes", type=int, default=16, help="episodes per periodic evaluation (default: %(default)s)")
+    parser.add_argument("--score-episodes", type=int, default=32, help="episodes of the final scoreboard; 0 skips it (default: %(default)s)")
+    parser.add_argument("--score-seed", type=int, default=1000, help="seed of the final scoreboard's episode 0 (default: %(default)s)")
+    parser.add_argument("-f", "--log-folder", default="logs", help="root of the run folders (default: %(default)s)")
+    parser.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto (default: %(default)s)")
+    parser.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
+    parser.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue the run in RUN_DIR (its config, model and statistics)")
+    return parser
+
+
+def new_run_dir(log_folder: str, algo: str, env_id: str) -> Path:
+    root = Path(log_folder) / algo
+    stem = env_id.replace("/", "_")
+    k = 1
+    while (root / f"{stem}_{k}").exists():
+        k += 1
+    return root / f"{stem}_{k}"
+
+
+def resolve_run(args: argparse.Namespace) -> dict[str, Any]:
+    """The run's configuration: from config.yml when resuming, else from the hyperparameter file."""
+    from agents.sb3 import ConfigError, load_hyperparams
+
+    if args.resume:
+        run_dir = Path(args.resume)
+        config_path = run_dir / "config.yml"
+        if not config_path.is_file():
+            raise CliError(f"--resume {run_dir}: no config.yml there (not a train.py run folder)")
+        try:
+            run = yaml.safe_load(config_path.read_text())
+        except yaml.YAMLError as err:
+            raise CliError(f"--resume {run_dir}: config.yml is not valid YAML: {err}") from None
+        if not (run_dir / "model.zip").is_file():
+            raise CliError(f"--resume {run_dir}: no model.zip checkpoint to continue from")
+        if args.n_timesteps > 0:
+            run["n_timesteps"] = args.n_timesteps
+        run["run_dir"] = str(run_dir)
+        return run
+    try:
+        hyperparams = load_hyperparams(args.algo, args.env, args.conf_file)
+    except ConfigError as err:
+        raise CliError(str(err)) from None
+    env_kwargs = {**(hyperparams.pop("env_kwargs", None) or {}), **args.env_kwargs}
+    n_envs = args.n_envs if args.n_envs > 0 else int(hyperparams.pop("n_envs", 16))
+    hyperparams.pop("n_envs", None)
+    n_timesteps = args.n_timesteps if args.n_timesteps > 0 else int(float(hyperparams.pop("n_timesteps", 100_000)))
+    hyperparams.pop("n_timesteps", None)
+    return {
+        "algo": args.algo,
+        "env": args.env,
+        "seed": args.seed,
+        "n_envs": n_envs,
+        "n_timesteps": n_timesteps,
+        "env_kwargs": env_kwargs,
+        "hyperparams": hyperparams,
+        "run_dir": str(new_run_dir(args.log_folder, args.algo, args.env)),
+    }
+
+
+def check_env(env_id: str, env_kwargs: dict[str, Any]) -> None:
+    import gymnasium as gym
+
+    if env_id not in gym.registry:
+        raise CliError(f"unknown env id {env_id!r}; registered chassis envs: {', '.join(envs.ENVIRONMENTS)}")
+    try:
+        gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **env_kwargs).close()
+    except (ValueError, TypeError) as err:
+        raise CliError(f"invalid env kwargs for {env_id}: {err}") from None
+
+
+def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
+    """Periodic deterministic evaluation on fixed seeds; keeps the best model and its statistics."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.evaluation import rollout
+    from agents.sb3 import AgentController, save_agent
+    from agents.scoreboard import make_eval_env
+
+    run_dir = Path(run["run_dir"])
+    eval_env = make_eval_env(run["env"], eval_episodes, run["env_kwargs"])
+
+    class EvalCallback(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.best = -np.inf
+            self.next_eval = eval_freq
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps < self.next_eval:
+                return True
+            self.next_eval += eval_freq
+            stats = venv if isinstance(venv, VecNormalize) else None
+            controller = AgentController(
+                "agent", self.model, stats.obs_rms if stats and stats.norm_obs else None, stats.clip_obs if stats else 10.0, stats.epsilon if stats else 1e-8
+            )
+            result = rollout(eval_env, controller, seed=500)
+            mean_return = float(np.mean(result.returns))
+            self.logger.record("eval/mean_return", mean_return)
+            for key, values in result.metrics.items():
+                if np.isfinite(values).any():
+                    self.logger.record(f"eval/{key}", float(np.nanmean(values)))
+            if mean_return > self.best:
+                self.best = mean_return
+                save_agent(self.model, venv, run_dir, prefix="best_")
+            return True
+
+    return EvalCallback()
+
+
+def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: bool, device: str, resume: bool) -> Path:
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.sb3 import ALGORITHMS, ConfigError, atomic_write, build_model, make_vec_env, normalize_kwargs, save_agent
+
+    run_dir = Path(run["run_dir"])
+    hyperparams = dict(run["hyperparams"])
+    try:
+        norm = normalize_kwargs(hyperparams.pop("normalize", False))
+    except ConfigError as err:
+        raise CliError(str(err)) from None
+    venv = make_vec_env(run["env"], run["n_envs"], run["seed"], run["env_kwargs"])
+    if norm is not None:
+        venv = VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv) if resume else VecNormalize(venv, **norm)
+    tensorboard = str(run_dir / "tb") if importlib.util.find_spec("tensorboard") else None
+    if resume:
+        model = ALGORITHMS[run["algo"]].load(run_dir / "model.zip", env=venv, device=device, tensorboard_log=tensorboard)
+    else:
+        try:
+            model = build_model(run["algo"], venv, hyperparams, run["seed"], device, tensorboard)
+        except ConfigError as err:
+            raise CliError(str(err)) from None
+        run_dir.mkdir(parents=True, exist_ok=True)
+        atomic_write(run_dir / "config.yml", lambda p: Path(p).write_text(yaml.safe_dump(run, sort_keys=False)))
+    remaining = run["n_timesteps"] - model.num_timesteps
+    callbacks = [make_callback(run, venv, eval_freq, eval_episodes)] if eval_freq > 0 else []
+    started = time.perf_counter()
+    try:
+        if remaining > 0:
+            model.learn(remaining, callback=callbacks, progress_bar=progress, reset_num_timesteps=not resume, tb_log_name="run")
+    except KeyboardInterrupt:
+        save_agent(model, venv, run_dir)
+        print(f"\ninterrupted at {model.num_timesteps} timesteps; checkpoint saved, continue with: python train.py --resume {run_dir}")
+        raise SystemExit(130)
+    elapsed = time.perf_counter() - started
+    save_agent(model, venv, run_dir)
+    print(f"trained {run['algo']} on {run['env']}: {model.num_timesteps} timesteps in {elapsed:.0f} s ({max(remaining, 0) / max(elapsed, 1e-9):.0f} steps/s) → {run_dir}")
+    return run_dir
+
+
+def score(run: dict[str, Any], episodes: int, seed: int, device: str) -> None:
+    from agents.scoreboard import markdown, run_scoreboard, write_scoreboard
+    from agents.sb3 import load_agent
+    from baselines import baseline_names, make_baseline
+
+    run_dir = Path(run["run_dir"])
+    agent = load_agent(run["algo"], run_dir, device=device)
+    factories = [(name, lambda venv, n=name: make_baseline(run["env"], n, venv)) for name in baseline_names(run["env"])]
+    factories.append((run["algo"], lambda venv: agent))
+    board = run_scoreboard(run["env"], factories, episodes, seed, run["env_kwargs"], record=True)
+    write_scoreboard(board, run_dir / "scoreboard")
+    print(markdown(board))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.eval_episodes < 1 or args.score_episodes < 0:
+            raise CliError("--eval-episodes must be >= 1 and --score-episodes >= 0")
+        run = resolve_run(args)
+        check_env(run["env"], run["env_kwargs"])
+        train(run, args.eval_freq, args.eval_episodes, args.progress, args.device, resume=bool(args.resume))
+        if args.score_episodes > 0:
+            score(run, args.score_episodes, args.score_seed, args.device)
+    except CliError as err:
+        print(f"train.py: error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
