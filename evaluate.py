@@ -15,10 +15,9 @@ import argparse
 import sys
 from typing import Any
 
-import gymnasium as gym
 
 import envs  # noqa: F401  (registers the environments)
-from agents.cli import CliError, StoreDict
+from agents.cli import CliError, StoreDict, check_env_kwargs
 from agents.scoreboard import ControllerFactory, markdown, run_scoreboard, write_scoreboard
 from baselines import baseline_names, make_baseline
 
@@ -73,16 +72,6 @@ def controller_factories(env_id: str, names: str, agents: list[str], device: str
     return factories
 
 
-def check_env(env_id: str, env_kwargs: dict[str, Any]) -> None:
-    """Build the env once so bad ids and keywords fail before any work."""
-    if env_id not in gym.registry:
-        raise CliError(f"unknown env id {env_id!r}; registered chassis envs: {', '.join(envs.ENVIRONMENTS)}")
-    try:
-        gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **env_kwargs).close()
-    except (ValueError, TypeError) as err:
-        raise CliError(f"invalid env kwargs for {env_id}: {err}") from None
-
-
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     env_kwargs = dict(args.env_kwargs)
@@ -91,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.episodes < 1:
             raise CliError(f"--episodes must be >= 1, got {args.episodes}")
-        check_env(args.env, env_kwargs)
+        check_env_kwargs(args.env, env_kwargs)
         factories = controller_factories(args.env, args.controllers, args.agent, args.device)
         board = run_scoreboard(args.env, factories, args.episodes, args.seed, env_kwargs, record=not args.no_plots)
         write_scoreboard(board, args.out, plots=not args.no_plots)

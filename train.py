@@ -26,7 +26,7 @@ import numpy as np
 import yaml
 
 import envs  # noqa: F401  (registers the environments)
-from agents.cli import CliError, StoreDict
+from agents.cli import CliError, StoreDict, check_env_kwargs
 
 DEFAULT_ENV = "chassis/Traction-v0"
 
@@ -98,17 +98,6 @@ def resolve_run(args: argparse.Namespace) -> dict[str, Any]:
         "hyperparams": hyperparams,
         "run_dir": str(new_run_dir(args.log_folder, args.algo, args.env)),
     }
-
-
-def check_env(env_id: str, env_kwargs: dict[str, Any]) -> None:
-    import gymnasium as gym
-
-    if env_id not in gym.registry:
-        raise CliError(f"unknown env id {env_id!r}; registered chassis envs: {', '.join(envs.ENVIRONMENTS)}")
-    try:
-        gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **env_kwargs).close()
-    except (ValueError, TypeError) as err:
-        raise CliError(f"invalid env kwargs for {env_id}: {err}") from None
 
 
 def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
@@ -211,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.eval_episodes < 1 or args.score_episodes < 0:
             raise CliError("--eval-episodes must be >= 1 and --score-episodes >= 0")
         run = resolve_run(args)
-        check_env(run["env"], run["env_kwargs"])
+        check_env_kwargs(run["env"], run["env_kwargs"])
         train(run, args.eval_freq, args.eval_episodes, args.progress, args.device, resume=bool(args.resume))
         if args.score_episodes > 0:
             score(run, args.score_episodes, args.score_seed, args.device)

@@ -35,3 +35,17 @@ def parse_kwargs(items: list[str], flag: str = "--env-kwargs") -> dict[str, Any]
         except (ValueError, SyntaxError):
             raise ValueError(f"{flag} {key}: {text!r} is not a Python literal (quote strings: {key}:'{text}')") from None
     return result
+
+
+def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
+    """Build the env once so a bad id or keyword fails, as a CliError, before any work."""
+    import gymnasium as gym
+
+    import envs
+
+    if env_id not in gym.registry:
+        raise CliError(f"unknown env id {env_id!r}; registered chassis envs: {', '.join(envs.ENVIRONMENTS)}")
+    try:
+        gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", **env_kwargs).close()
+    except (ValueError, TypeError) as err:
+        raise CliError(f"invalid env kwargs for {env_id}: {err}") from None

@@ -10,10 +10,11 @@ default:
   normalize: true
 
 chassis/Traction-v0:
-  # n_timesteps is the short budget of `python train.py` (~3 min on 2 CPU cores); the
-  # 10-minute result in docs/results.md uses `-n 1500000` with the same hyperparameters.
+  # n_timesteps is the short budget of `python train.py` (about 1 minute of training on 2
+  # CPU cores at ~20,000 steps/s, then the scoreboard); docs/results.md records longer runs
+  # (-n 3000000) with the same hyperparameters.
   n_envs: 64
-  n_timesteps: !!float 4e5
+  n_timesteps: !!float 1.2e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   n_steps: 128
@@ -24,4 +25,6 @@ chassis/Traction-v0:
   learning_rate: !!float 3e-4
   clip_range: 0.2
   ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  # A wide initial exploration (std e^0.5 ≈ 1.6 before clipping) mattered most in a sweep
+  # (docs/results.md): log_std_init −1 plateaued at limit_ratio 0.959, 0.5 reached 0.981.
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=0.5)"

@@ -22,7 +22,7 @@ GRAVITY = lon.GRAVITY
 #: Speed scale of the observation [m/s]: the scenarios run between 2 and 20 m/s.
 SPEED_SCALE = 20.0
 #: Integration step of the physical-limit rollout [s].
-ORACLE_DT = 0.02
+ORACLE_DT = 0.005
 #: Uniform draws per reset and environment (always the same count, so streams stay aligned).
 RESET_DRAWS = 6
 METRICS = (
@@ -131,6 +131,8 @@ def _friction_map(key: str, value: Any) -> Any:
         ok = ok and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in entry[:2])
         if not ok or not entry[0] < entry[1]:
             raise ValueError(f"{key}={value!r} is invalid: each entry must be (x_start, x_end, surface_or_mu) with x_start < x_end")
+        if isinstance(entry[2], (list, tuple)):
+            raise ValueError(f"{key}={value!r} is invalid: each patch has one surface name or mu_max, got {entry[2]!r}")
         _surface_list(key, entry[2])
         patches.append((float(entry[0]), float(entry[1]), entry[2]))
     return tuple(patches)
@@ -222,8 +224,10 @@ class TractionTask:
         self.vehicle: VehicleParams = vehicle
         self.arrays = lon.VehicleArrays.from_params(vehicle)
         self.driven = vehicle.driven_axles
+        # Driven axles are contiguous columns (front, rear or both): a slice avoids copies.
+        self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
         self.n_axles = len(self.driven)
-        self.axle_select = np.eye(2)[self.driven]  # (A, 2): action column → wheel column
+        self.driven_mask = np.asarray(vehicle.driven, dtype=np.float64)
         if config["simulation_frequency"] % config["policy_frequency"]:
             raise ValueError(
                 f"simulation_frequency={config['simulation_frequency']} must be a multiple of "
@@ -252,15 +256,17 @@ class TractionTask:
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.prev_action = np.zeros((num_envs, self.n_axles))
         self.speed0 = np.zeros(num_envs)
-        self.sum_force = np.zeros(num_envs)
-        self.sum_capacity = np.zeros(num_envs)
-        self.peak_slip = np.zeros(num_envs)
+        self.sum_force = np.zeros((num_envs, 2))
+        self.sum_capacity = np.zeros((num_envs, 2))
+        self.peak_slip = np.zeros((num_envs, 2))
+        self.zero_reward = np.zeros(num_envs)
         self.car_window = SpeedWindow.empty(num_envs)
         self.oracle_mean_accel = np.zeros(num_envs)
         self.oracle_time_to_target = np.zeros(num_envs)
         self.obs = np.zeros((num_envs, 2 + 3 * self.n_axles), dtype=np.float32)
+        self.obs_high = observation_bounds(self.n_axles)
+        self.obs_low = -self.obs_high
         self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
-        self.last: lon.StepRecord | None = None
         self._noisy = config["speed_noise_std"] > 0 or config["accel_noise_std"] > 0
 
     # ---------------------------------------------------------------- reset
@@ -306,7 +312,7 @@ class TractionTask:
         """Physical limit of the episodes starting now: (mean accel, time to target).
 
         The limit car's trajectory does not depend on the actions, so it is integrated at
-        reset over the whole episode (Heun, ORACLE_DT ≈ 20 ms: within 0.3 % of a 0.5 ms
+        reset over the whole episode (Heun, ORACLE_DT = 5 ms: within 0.3 % of a 0.5 ms
         reference, tested) with the same metric window as the car.
         """
         duration = self.max_steps * self.dt
@@ -317,36 +323,37 @@ class TractionTask:
         window = SpeedWindow.empty(n)
         rows = np.arange(n)
         window.reset(rows, speed, self.window[0])
+        windowed = self.config["speed_window"] is not None
         for k in range(n_steps):  # loop over time, not environments
             before = ideal.speed
             lon.ideal_step(ideal, road, self.arrays, dt)
-            window.update(np.full(n, k * dt), before, ideal.speed, dt, *self.window)
+            if windowed:
+                window.update(np.full(n, k * dt), before, ideal.speed, dt, *self.window)
         return window.result(rows, np.full(n, duration), ideal.speed, speed)
 
     # ---------------------------------------------------------------- step
     def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """Advance all rows by one control period; returns (obs, reward, truncated, components)."""
         action = np.minimum(np.maximum(action, -1.0), 1.0)
-        command = (action @ self.axle_select) * self.arrays.torque_max
+        # (N, A) → (N, 2): with one driven axle the column broadcasts; the undriven axle's
+        # torque limit is zero.
+        command = action * self.arrays.torque_max
         speed_prev = self.state.speed
         t_prev = self.steps * self.dt
         record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
-        self.last = record
         self.steps += 1
         if self.config["speed_window"] is not None:
-            low, high = self.window
-            self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, low, high)
+            self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, *self.window)
+        # Per-wheel sums; the undriven wheels are masked out at the episode end.
+        self.sum_force += record.tire_force
+        self.sum_capacity += record.mu_max * record.normal_load
+        np.maximum(self.peak_slip, np.abs(record.slip), out=self.peak_slip)
 
-        driven = self.axle_select.sum(axis=0)
-        self.sum_force += record.tire_force @ driven
-        self.sum_capacity += (record.mu_max * record.normal_load) @ driven
-        self.peak_slip = np.maximum(self.peak_slip, np.maximum.reduce(np.abs(record.slip) * driven, axis=1))
-
-        accel_term = record.mean_accel / GRAVITY
+        accel_term = record.mean_accel * (1.0 / GRAVITY)
         weight = self.config["action_rate_weight"]
-        rate_term = -weight * np.add.reduce(np.square(action - self.prev_action), axis=1) if weight else np.zeros(self.num_envs)
+        rate_term = -weight * np.add.reduce(np.square(action - self.prev_action), axis=1) if weight else self.zero_reward
         self.prev_action = action
-        self.slip_peak = record.slip_peak[:, self.driven]
+        self.slip_peak = record.slip_peak[:, self.driven_columns]
         self._observe(slice(None), record.mean_accel)
         truncated = self.steps >= self.max_steps
         return self.obs, accel_term + rate_term, truncated, {"reward_accel": accel_term, "reward_action_rate": rate_term}
@@ -357,7 +364,7 @@ class TractionTask:
         Noise is drawn for all rows on steps; the observation returned by reset is noise-free.
         """
         speed = self.state.speed[index]
-        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven]
+        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven_columns]
         accel = np.asarray(accel, dtype=np.float64)
         if self._noisy and not reset:
             self.streams, z = rng.normal(self.streams, 2 + self.n_axles)
@@ -371,6 +378,8 @@ class TractionTask:
         obs[index, 1 + n] = accel / GRAVITY
         obs[index, 2 + n : 2 + 2 * n] = slip_ratio(wheel, speed[:, None])
         obs[index, 2 + 2 * n :] = self.prev_action[index]
+        np.minimum(obs, self.obs_high, out=obs)
+        np.maximum(obs, self.obs_low, out=obs)
 
     # ---------------------------------------------------------------- metrics
     def trace_signals(self) -> dict[str, np.ndarray]:
@@ -393,12 +402,22 @@ class TractionTask:
         return {
             "mean_accel": mean,
             "time_to_target": time_to,
-            "traction_efficiency": self.sum_force[index] / np.maximum(self.sum_capacity[index], 1e-9),
-            "peak_slip": self.peak_slip[index].copy(),
+            "traction_efficiency": (self.sum_force[index] @ self.driven_mask) / np.maximum(self.sum_capacity[index] @ self.driven_mask, 1e-9),
+            "peak_slip": np.max(self.peak_slip[index] * self.driven_mask, axis=1),
             "oracle_mean_accel": ideal_mean,
             "oracle_time_to_target": self.oracle_time_to_target[index],
             "limit_ratio": mean / np.where(np.abs(ideal_mean) > 1e-9, ideal_mean, np.nan),
         }
+
+
+def observation_bounds(n_axles: int) -> np.ndarray:
+    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
+    return np.array([5.0] * (1 + n_axles) + [5.0] + [1.0] * (2 * n_axles), dtype=np.float32)
+
+
+def observation_space(n_axles: int) -> spaces.Box:
+    high = observation_bounds(n_axles)
+    return spaces.Box(-high, high, dtype=np.float32)
 
 
 def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
@@ -418,7 +437,32 @@ def _check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
     return array
 
 
-class TractionEnv(gym.Env):
+class _TractionOwner:
+    """What the single and the vector env share: configuration, batched task, the car's data."""
+
+    task: TractionTask
+
+    def _build(self, num_envs: int, render_mode: str | None, kwargs: dict[str, Any]) -> int:
+        """Validate, build the task; returns the number of driven axles (the action size)."""
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
+        self.config = make_config(kwargs)
+        self.task = TractionTask(num_envs, self.config)
+        self.render_mode = render_mode
+        return self.task.n_axles
+
+    @property
+    def vehicle(self) -> VehicleParams:
+        """The car's public data (what its engineer knows): not privileged."""
+        return self.task.vehicle
+
+    @property
+    def dt(self) -> float:
+        """Control period [s]."""
+        return self.task.dt
+
+
+class TractionEnv(_TractionOwner, gym.Env):
     """
     ## Description
 
@@ -451,16 +495,23 @@ class TractionEnv(gym.Env):
 
     ## Observation Space
 
-    `Box(-inf, inf, (2 + 3A,), float32)`; what the car's sensors give (optional Gaussian noise),
-    never the surface:
+    `Box(-high, high, (2 + 3A,), float32)`, clipped to the bounds below; what the car's sensors
+    give (optional Gaussian noise), never the surface:
 
-    | Index        | Observation                                   | Unit  | Scaling |
-    |--------------|-----------------------------------------------|-------|---------|
-    | 0            | vehicle speed V                               | m/s   | / 20    |
-    | 1 … A        | wheel speed r·ω of each driven axle           | m/s   | / 20    |
-    | A + 1        | longitudinal acceleration (accelerometer, mean over the control period) | m/s² | / 9.81 |
-    | A + 2 … 2A+1 | slip ratio of each driven axle, from the measured speeds | –  | 1 |
-    | 2A + 2 … 3A+1| previous (clipped) action                     | –     | 1       |
+    | Index        | Observation                                   | Unit  | Scaling | Bound |
+    |--------------|-----------------------------------------------|-------|---------|-------|
+    | 0            | vehicle speed V                               | m/s   | / 20    | ±5    |
+    | 1 … A        | wheel speed r·ω of each driven axle           | m/s   | / 20    | ±5    |
+    | A + 1        | longitudinal acceleration (accelerometer, mean over the control period) | m/s² | / 9.81 | ±5 |
+    | A + 2 … 2A+1 | slip ratio of each driven axle, from the measured speeds | –  | 1 | ±1 |
+    | 2A + 2 … 3A+1| previous (clipped) action                     | –     | 1       | ±1    |
+
+    Rates. Control and physics run at 500 Hz by default (2 ms), not the 10 ms of DESIGN §2.2:
+    the thesis' SRC gains (double pole at 15 rad/s on the adhesion inertia) make the loop
+    gain K_p r Δt / J_w ≈ 5 at 10 ms — the slip loop rings or goes unstable on low-μ
+    surfaces — and ≈ 1 at 2 ms; in-wheel motor drives run their slip control at 1 kHz. The
+    semi-implicit wheel update at 2 ms stays within 1.5 % (mean 0.5 %) of a 0.04 ms reference
+    on every tested episode's `mean_accel` (tests/test_longitudinal.py).
 
     ## Rewards
 
@@ -470,23 +521,26 @@ class TractionEnv(gym.Env):
 
     ## Starting State
 
-    X = 0, speed drawn from `v_initial`, wheels rolling freely (λ = 0), motor torque 0. The
+    X = 0, speed drawn from `v_initial`, wheels rolling freely (λ = 0), motor torque 0; the
+    first observation is noise-free. The
     surface is drawn from `surface` (weights `surface_weights`); unless `friction_map` is given,
     with probability `patch_probability` a patch of a `patch_surfaces` surface starts
     `patch_start` m ahead of the CG and is `patch_length` m long.
 
     ## Episode End
 
-    Truncation after `duration` seconds (`duration × policy_frequency` steps). No termination.
+    Truncation after `duration` seconds (`duration × policy_frequency` steps: 1500 by default).
+    No termination.
     At the last step `info["episode_metrics"]` holds, in physical units:
     `mean_accel` (m/s², over `speed_window` when set, interpolating the crossing times; else
     ΔV/duration), `time_to_target` (s from the window's low to its high speed, NaN if not
     reached or no window), `traction_efficiency` (Σ F_x / Σ μmax N over the driven wheels and
     steps), `peak_slip` (max |λ| of the driven wheels), `oracle_mean_accel` and
     `oracle_time_to_target` of the physical limit, and `limit_ratio = mean_accel /
-    oracle_mean_accel`. The limit is a point-mass copy of the car driven alongside from the same
-    start: every driven wheel delivers min(μmax N, motor torque limit at V/r ÷ r) at every
-    instant, with load transfer solved for that force, minus the driving resistance.
+    oracle_mean_accel`. The limit is a point-mass copy of the car from the same start on the
+    same road: every driven wheel delivers min(μmax N, motor torque limit at V/r ÷ r) at every
+    instant, with load transfer solved for that force, minus the driving resistance. It does
+    not depend on the actions, so it is integrated at reset for the whole episode.
 
     `info` at every step also holds `dt` and, privileged and labelled so, `oracle_slip_peak`
     (the true peak slip under each driven wheel, used only by the `src_oracle` baseline).
@@ -495,7 +549,7 @@ class TractionEnv(gym.Env):
 
     | Keyword | Default | Meaning |
     |---|---|---|
-    | `scenario` | `"default"` | `"default"` (FPEV2-Kanon, random surface and patch, 2–6 m/s start, 3 s) or `"tab15"` (E-Runner FWD from 10 m/s, window 10→15 m/s, 2.5 s) |
+    | `scenario` | `"default"` | `"default"` (FPEV2-Kanon, random surface and patch, 2–6 m/s start, 3 s) or `"tab15"` (E-Runner FWD from 10 m/s on the calibrated track surface, window 10→15 m/s, 2.5 s, 1 kHz) |
     | `vehicle` | `"fpev2_kanon"` | preset: `"fpev2_kanon"`, `"e_runner"` |
     | `vehicle_params` | `None` | dict overriding `VehicleParams` fields, e.g. `{"mass": 900}` |
     | `drive` | preset | `"4wd"`, `"fwd"`, `"rwd"` |
@@ -507,8 +561,8 @@ class TractionEnv(gym.Env):
     | `patch_start`, `patch_length` | (3, 15), (3, 10) | m, number or (lo, hi) range |
     | `v_initial` | (2, 6) | initial speed in m/s, number or (lo, hi) range |
     | `duration` | 3.0 | episode length in s |
-    | `policy_frequency` | 100 | control rate in Hz |
-    | `simulation_frequency` | 100 | physics rate in Hz (a multiple of `policy_frequency`; the semi-implicit wheel update is accurate at 10 ms, see `envs/core/longitudinal.py`) |
+    | `policy_frequency` | 500 | control rate in Hz (`tab15`: 1000) |
+    | `simulation_frequency` | 500 | physics rate in Hz, a multiple of `policy_frequency` (`tab15`: 1000) |
     | `speed_window` | `None` | (v_low, v_high) m/s window of `mean_accel` and `time_to_target` |
     | `speed_noise_std` | 0 | Gaussian noise on measured speeds in m/s |
     | `accel_noise_std` | 0 | Gaussian noise on the accelerometer in m/s² |
@@ -532,24 +586,11 @@ class TractionEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
-        self.config = make_config(kwargs)
-        self.task = TractionTask(1, self.config)
-        self.render_mode = render_mode
-        n = self.task.n_axles
+        n = self._build(1, render_mode, kwargs)
         self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (2 + 3 * n,), np.float32)
+        self.observation_space = observation_space(n)
         self._index = np.zeros(1, dtype=np.int64)
         self._needs_seed = True
-
-    @property
-    def vehicle(self) -> VehicleParams:
-        return self.task.vehicle
-
-    @property
-    def dt(self) -> float:
-        return self.task.dt
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
@@ -581,7 +622,7 @@ class TractionEnv(gym.Env):
         return render_frame(self.task, 0)
 
 
-class TractionVectorEnv(VectorEnv):
+class TractionVectorEnv(_TractionOwner, VectorEnv):
     """Native batched Traction-v0 (see `TractionEnv` for the task). Same-step autoreset."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25, "autoreset_mode": AutoresetMode.SAME_STEP}
@@ -589,27 +630,14 @@ class TractionVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 1, render_mode: str | None = None, **kwargs: Any):
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError(f"num_envs={num_envs!r} is invalid: expected an integer >= 1")
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
-        self.config = make_config(kwargs)
         self.num_envs = num_envs
-        self.render_mode = render_mode
-        self.task = TractionTask(num_envs, self.config)
-        n = self.task.n_axles
+        n = self._build(num_envs, render_mode, kwargs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
-        self.single_observation_space = spaces.Box(-np.inf, np.inf, (2 + 3 * n,), np.float32)
+        self.single_observation_space = observation_space(n)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self._all = np.arange(num_envs)
         self._seeded = False
-
-    @property
-    def vehicle(self) -> VehicleParams:
-        return self.task.vehicle
-
-    @property
-    def dt(self) -> float:
-        return self.task.dt
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         if seed is not None:

@@ -18,7 +18,7 @@ Integration. The wheel mode is stiff at low speed (time constant J V / (rÂ² N dÎ
 per m/s on asphalt). The wheel is therefore integrated semi-implicitly: the tire force is
 linearised in the wheel speed (only its stabilising, non-negative slope), which is
 unconditionally stable for that mode and exact at equilibrium, so substeps of several ms are
-accurate (tested against a 0.1 ms reference in tests/test_longitudinal.py). The motor lag is
+accurate (the default 2 ms step against a 0.04 ms reference in tests/test_longitudinal.py). The motor lag is
 integrated exactly for a piecewise-constant command. The load transfer's algebraic loop
 (N depends on F_all, which depends on N) is solved in closed form each substep.
 """

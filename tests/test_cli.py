@@ -1,0 +1,109 @@
+"""train.py and evaluate.py end to end on tiny budgets, and their error handling."""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+import evaluate
+import train
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ["--env-kwargs", "duration:0.1"]
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory):
+    logs = tmp_path_factory.mktemp("logs")
+    code = train.main(["-n", "1024", "--n-envs", "8", "--eval-freq", "512", "--eval-episodes", "2", "--score-episodes", "2", "-f", str(logs), *TINY])
+    assert code == 0
+    return logs / "ppo" / "chassis_Traction-v0_1"
+
+
+def test_train_writes_a_complete_run_folder(trained_run):
+    for name in ("config.yml", "model.zip", "vecnormalize.pkl", "best_model.zip", "best_vecnormalize.pkl", "scoreboard/scoreboard.csv"):
+        assert (trained_run / name).is_file(), name
+    config = yaml.safe_load((trained_run / "config.yml").read_text())
+    assert config["algo"] == "ppo" and config["n_envs"] == 8 and config["env_kwargs"] == {"duration": 0.1}
+    assert config["hyperparams"]["n_steps"] == 128  # from configs/ppo.yml
+    assert not list(trained_run.glob(".*")), "temporary files left behind"
+
+
+def test_train_resume_continues_the_run(trained_run):
+    assert train.main(["--resume", str(trained_run), "-n", "3072", "--eval-freq", "0", "--score-episodes", "0"]) == 0
+    from agents.sb3 import load_agent
+
+    assert load_agent("ppo", trained_run / "model.zip").model.num_timesteps >= 3072
+
+
+def test_evaluate_end_to_end_csv_schema(trained_run, tmp_path):
+    out = tmp_path / "scores"
+    code = evaluate.main(["--controllers", "src,full_throttle", "--agent", f"ppo={trained_run}", "--episodes", "3", "--seed", "7", "--out", str(out), *TINY])
+    assert code == 0
+    with open(out / "scoreboard.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 9
+    from envs.traction import METRICS
+
+    assert list(rows[0])[:5] == ["env_id", "scenario", "controller", "episode", "seed"]
+    assert set(METRICS) <= set(rows[0])
+    assert {r["controller"] for r in rows} == {"src", "full_throttle", "ppo"}
+    assert [r["seed"] for r in rows[:3]] == ["7", "8", "9"]
+    assert "physical limit" in (out / "scoreboard.md").read_text()
+    assert (out / "summary.png").is_file() and (out / "src_episode0.png").is_file()
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["evaluate.py", "--controllers", "src,warp_drive"], "unknown controller 'warp_drive'"),
+        (["evaluate.py", "--agent", "ppo=/nonexistent/model.zip"], "does not exist"),
+        (["evaluate.py", "--env-kwargs", "surface:'lava'"], "surface"),
+        (["evaluate.py", "--env-kwargs", "surface:snow"], "not a Python literal"),
+        (["evaluate.py", "--env", "chassis/Nope-v0"], "unknown env id"),
+        (["train.py", "--env-kwargs", "duration:-1.0"], "duration"),
+        (["train.py", "--conf-file", "MALFORMED"], "not valid YAML"),
+        (["train.py", "--resume", "/nonexistent/run"], "no config.yml"),
+    ],
+)
+def test_cli_errors_are_one_line_and_write_nothing(tmp_path, args, message):
+    if "MALFORMED" in args:
+        bad = tmp_path / "bad.yml"
+        bad.write_text("chassis/Traction-v0:\n  n_envs: [1,\n")
+        args = [str(bad) if a == "MALFORMED" else a for a in args]
+    out = tmp_path / "out"
+    extra = ["--out", str(out)] if args[0] == "evaluate.py" else ["-f", str(out)]
+    result = run_cli(*args, *extra)
+    assert result.returncode != 0
+    errors = [line for line in result.stderr.splitlines() if ": error: " in line]
+    assert len(errors) == 1 and message in errors[0], result.stderr  # argparse may add a usage block
+    assert "Traceback" not in result.stderr
+    assert not out.exists()
+
+
+def test_ctrl_c_saves_a_checkpoint(tmp_path):
+    import signal
+    import time
+
+    logs = tmp_path / "logs"
+    proc = subprocess.Popen(
+        [sys.executable, "train.py", "-n", "10000000", "--n-envs", "8", "--eval-freq", "0", "-f", str(logs), *TINY],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    run = logs / "ppo" / "chassis_Traction-v0_1"
+    deadline = time.time() + 120
+    while not (run / "config.yml").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(3.0)  # let it train a little
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "checkpoint saved" in out
+    assert (run / "model.zip").is_file() and (run / "vecnormalize.pkl").is_file()

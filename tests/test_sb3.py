@@ -1,0 +1,85 @@
+"""SB3 glue: the VecEnv adapter over the native vector env, PPO/SAC training, agent loading."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.vec_env import VecNormalize
+
+from agents.evaluation import rollout
+from agents.sb3 import ConfigError, load_agent, load_hyperparams, make_vec_env, normalize_kwargs, save_agent
+from agents.vec_env import SB3VecEnv
+
+ENV_ID = "chassis/Traction-v0"
+
+
+def test_adapter_maps_final_obs_and_truncation():
+    vector_env = gym.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point", duration=0.02)
+    venv = SB3VecEnv(vector_env)
+    venv.seed(4)
+    obs = venv.reset()
+    assert obs.shape == (3, 8)
+    for step in range(10):
+        venv.step_async(np.ones((3, 2)))
+        obs, rewards, dones, infos = venv.step_wait()
+        if dones.any():
+            break
+    assert step == 9 and dones.all()  # 0.02 s at 500 Hz = 10 steps
+    for info in infos:
+        assert info["TimeLimit.truncated"] is True
+        assert info["terminal_observation"].shape == (8,)
+        assert not np.array_equal(info["terminal_observation"], obs[0])  # obs is already the reset one
+        assert set(info["episode_metrics"]) >= {"mean_accel", "limit_ratio"}
+
+
+def test_adapter_seeding_matches_native_seeds():
+    venv = SB3VecEnv(gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point"))
+    venv.seed(9)
+    native = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    np.testing.assert_array_equal(venv.reset(), native.reset(seed=9)[0])
+
+
+def test_adapter_rejects_next_step_autoreset():
+    sync = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="sync")
+    with pytest.raises(ValueError, match="same-step"):
+        SB3VecEnv(sync)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_short_training_and_reload_through_the_adapter(algo, tmp_path):
+    venv = VecNormalize(make_vec_env(ENV_ID, 8, seed=0, env_kwargs={"duration": 0.2}), norm_reward=False)
+    if algo == "ppo":
+        model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    else:
+        model = SAC("MlpPolicy", venv, learning_starts=64, batch_size=64, train_freq=1, gradient_steps=1, seed=0, device="cpu")
+    model.learn(600)
+    assert model.num_timesteps >= 600
+    save_agent(model, venv, tmp_path)
+    agent = load_agent(algo, tmp_path)
+    eval_env = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", duration=0.2)
+    result = rollout(eval_env, agent, seed=0)
+    assert np.all(np.isfinite(result.metrics["mean_accel"]))
+    # The loaded controller applies the frozen normalisation exactly like VecNormalize.
+    obs = eval_env.reset(seed=1)[0]
+    expected, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+    np.testing.assert_allclose(agent.act(obs, {}), expected, rtol=1e-5)
+
+
+def test_hyperparameter_files(tmp_path):
+    for algo in ("ppo", "sac"):
+        entry = load_hyperparams(algo, ENV_ID)
+        assert entry["n_envs"] >= 16 and entry["policy"] == "MlpPolicy"
+    assert load_hyperparams("ppo", "chassis/Unknown-v0") == load_hyperparams("ppo", "default")
+    bad = tmp_path / "bad.yml"
+    bad.write_text("chassis/Traction-v0: {n_envs: [1,\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_hyperparams("ppo", ENV_ID, bad)
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_hyperparams("ppo", ENV_ID, tmp_path / "missing.yml")
+    assert normalize_kwargs("{'norm_obs': True, 'norm_reward': False}") == {"norm_obs": True, "norm_reward": False}
+    assert normalize_kwargs(True) == {} and normalize_kwargs(False) is None
+
+
+def test_missing_model_file_is_a_clear_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        load_agent("x", tmp_path / "nothing.zip")

@@ -1,0 +1,175 @@
+"""chassis/Traction-v0: API contracts, vectorisation, validation, robustness (DESIGN §1, §3)."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from envs.core.roads import SURFACES
+from envs.traction import METRICS, TractionEnv, TractionVectorEnv
+
+ENV_ID = "chassis/Traction-v0"
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"scenario": "tab15"}, {"speed_noise_std": 0.05, "accel_noise_std": 0.2}])
+def test_env_checkers(kwargs):
+    env = gym.make(ENV_ID, **kwargs)
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(TractionEnv(**kwargs), warn=True)
+
+
+def test_registration_forms_and_vector_modes():
+    assert isinstance(gym.make("envs:chassis/Traction-v0").unwrapped, TractionEnv)
+    native = gym.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point")
+    assert isinstance(native, TractionVectorEnv)
+    for mode in ("sync", "async"):
+        vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode)
+        obs, _ = vec.reset(seed=0)
+        obs2, reward, *_ = vec.step(np.ones((2, 2)))
+        assert obs.shape == obs2.shape == (2, 8) and np.all(np.isfinite(reward))
+        vec.close()
+
+
+def test_vector_sub_env_equals_single_env_step_by_step():
+    """Sub-env i reset with seed s ≡ single env reset with seed s + i, across an autoreset."""
+    kwargs = dict(duration=0.1, speed_noise_std=0.05, accel_noise_std=0.1)
+    n, seed = 3, 11
+    vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [gym.make(ENV_ID, **kwargs) for _ in range(n)]
+    v_obs, _ = vec.reset(seed=seed)
+    s_obs = [env.reset(seed=seed + i)[0] for i, env in enumerate(singles)]
+    actions = np.random.default_rng(0).uniform(-1, 1, (125, n, 2))  # 2.5 episodes
+    for step in range(actions.shape[0]):
+        np.testing.assert_array_equal(v_obs, np.stack(s_obs))
+        v_obs, v_rew, _, v_trunc, v_info = vec.step(actions[step])
+        for i, env in enumerate(singles):
+            obs, reward, _, truncated, info = env.step(actions[step, i])
+            assert reward == v_rew[i] and truncated == v_trunc[i]
+            if truncated:
+                np.testing.assert_array_equal(v_info["final_obs"][i], obs)
+                for key in METRICS:
+                    np.testing.assert_equal(v_info["final_info"]["episode_metrics"][key][i], info["episode_metrics"][key])
+                obs, _ = env.reset()
+            s_obs[i] = obs
+
+
+def test_reset_seed_determines_the_episode():
+    env = gym.make(ENV_ID, speed_noise_std=0.1)
+
+    def episode(seed):
+        obs, _ = env.reset(seed=seed)
+        trace = [obs]
+        for _ in range(50):
+            trace.append(env.step(np.array([0.7, 0.4]))[0])
+        return np.stack(trace)
+
+    np.testing.assert_array_equal(episode(5), episode(5))
+    assert not np.array_equal(episode(5), episode(6))
+
+
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"surfce": "snow"}, "surfce"),
+        ({"scenario": "tab99"}, "scenario"),
+        ({"surface": "lava"}, "surface"),
+        ({"v_initial": -3.0}, "v_initial"),
+        ({"duration": float("nan")}, "duration"),
+        ({"drive": "awd"}, "drive"),
+        ({"friction_map": [(10, 5, 0.2)]}, "friction_map"),
+        ({"policy_frequency": 300}, "simulation_frequency"),
+        ({"vehicle_params": {"masss": 3}}, "masss"),
+        ({"surface": ["snow", "ice"], "surface_weights": [1.0]}, "surface_weights"),
+    ],
+)
+def test_invalid_kwargs_raise_value_error_naming_the_key(kwargs, key):
+    with pytest.raises(ValueError, match=key):
+        gym.make(ENV_ID, **kwargs)
+
+
+@pytest.mark.parametrize("bad", [np.array([np.nan, 0.0]), np.array([0.0, np.inf])])
+def test_nan_and_inf_actions_raise(bad):
+    env = gym.make(ENV_ID)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        env.step(bad)
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        vec.step(np.stack([bad, bad]))
+
+
+def test_out_of_range_actions_are_clipped():
+    env_a, env_b = gym.make(ENV_ID), gym.make(ENV_ID)
+    env_a.reset(seed=1)
+    env_b.reset(seed=1)
+    for _ in range(20):
+        obs_a = env_a.step(np.array([5.0, -7.0]))[0]
+        obs_b = env_b.step(np.array([1.0, -1.0]))[0]
+    np.testing.assert_array_equal(obs_a, obs_b)
+
+
+def test_fwd_layout_observation_and_metrics():
+    env = gym.make(ENV_ID, scenario="tab15")
+    obs, _ = env.reset(seed=0)
+    assert env.action_space.shape == (1,) and obs.shape == (5,)
+    assert obs[0] == pytest.approx(10.0 / 20.0)
+    for _ in range(2500):
+        obs, reward, terminated, truncated, info = env.step(np.array([1.0]))
+        if truncated:
+            break
+    metrics = info["episode_metrics"]
+    assert set(metrics) == set(METRICS)
+    assert 2.5 < metrics["mean_accel"] < 4.5 and 1.0 < metrics["time_to_target"] < 2.0
+    assert 0.0 < metrics["limit_ratio"] <= 1.0
+
+
+def test_friction_patch_reaches_the_front_axle_first():
+    env = gym.make(ENV_ID, surface="dry_asphalt", friction_map=[(2.0, 50.0, "ice")], v_initial=3.0)
+    env.reset(seed=0)
+    for _ in range(300):
+        _, _, _, _, info = env.step(np.array([0.2, 0.2]))
+        front, rear = info["oracle_slip_peak"]
+        if front != rear:
+            assert front == pytest.approx(SURFACES["ice"].slip_peak)
+            assert rear == pytest.approx(SURFACES["dry_asphalt"].slip_peak)
+            return
+    pytest.fail("the patch never separated the axles")
+
+
+def test_render_rgb_array():
+    env = gym.make(ENV_ID, render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(np.ones(2))
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    assert frame.std() > 10  # not a blank frame
+
+
+SURFACE_NAMES = sorted(SURFACES)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    vehicle=st.sampled_from(["fpev2_kanon", "e_runner"]),
+    surface=st.sampled_from(SURFACE_NAMES),
+    patch=st.sampled_from(SURFACE_NAMES),
+    v0=st.sampled_from([0.0, 0.05, 3.0, 25.0, 40.0]),
+    seed=st.integers(0, 2**31),
+)
+def test_no_nan_or_inf_under_random_bounded_actions(vehicle, surface, patch, v0, seed):
+    env = TractionVectorEnv(num_envs=4, vehicle=vehicle, surface=surface, friction_map=[(1.0, 4.0, patch)], v_initial=v0, duration=0.6)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for step in range(300):
+        action = rng.choice([-1.0, 1.0], size=(4, env.task.n_axles)) if step % 50 < 25 else rng.uniform(-1, 1, (4, env.task.n_axles))
+        obs, reward, _, truncated, info = env.step(action)
+        state = env.task.state
+        for array in (obs, reward, state.speed, state.position, state.wheel_speed, state.motor_torque):
+            assert np.all(np.isfinite(array))
+        if truncated.any():
+            for key in ("mean_accel", "traction_efficiency", "peak_slip", "oracle_mean_accel"):
+                assert np.all(np.isfinite(info["final_info"]["episode_metrics"][key]))
