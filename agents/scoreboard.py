@@ -98,7 +98,38 @@ def markdown(board: Scoreboard) -> str:
             name = "oracle_" + m
             cells.append(_fmt(first[name]) if name in first else ("1.000" if m == "limit_ratio" else ""))
         lines.append("| **physical limit** | " + " | ".join(cells + [""]) + " |")
+    lines += ["", *paired_comparison(board)]
     return "\n".join(lines) + "\n"
+
+
+def paired_comparison(board: Scoreboard) -> list[str]:
+    """Per-episode differences of the first metric against the best non-privileged controller.
+
+    All controllers ran on the same episodes, so the paired difference removes the
+    between-episode spread (surface, start speed) that dominates the ± of the table above.
+    """
+    if len(board.scores) < 2 or not board.metric_names:
+        return []
+    metric = board.metric_names[0]
+    open_scores = [s for s in board.scores if not s.privileged] or board.scores
+    reference = max(open_scores, key=lambda s: np.nanmean(s.result.metrics[metric]))
+    base = reference.result.metrics[metric]
+    lines = [
+        f"Paired {metric} difference to `{reference.controller}` (same episodes; 95 % interval of the mean, episodes better / worse):",
+        "",
+        "| controller | mean difference | 95 % interval | better | worse |",
+        "|---|---|---|---|---|",
+    ]
+    for score in board.scores:
+        if score is reference:
+            continue
+        diff = score.result.metrics[metric] - base
+        diff = diff[np.isfinite(diff)]
+        half = 1.96 * diff.std(ddof=1) / np.sqrt(diff.size) if diff.size > 1 else float("nan")
+        lines.append(
+            f"| {score.controller} | {diff.mean():+.4f} | [{diff.mean() - half:+.4f}, {diff.mean() + half:+.4f}] | {int((diff > 1e-9).sum())} | {int((diff < -1e-9).sum())} |"
+        )
+    return lines
 
 
 def write_scoreboard(board: Scoreboard, out_dir: str | os.PathLike, plots: bool = True) -> list[Path]:
