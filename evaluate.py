@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 
@@ -80,6 +81,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.episodes < 1:
             raise CliError(f"--episodes must be >= 1, got {args.episodes}")
+        if Path(args.out).exists() and not Path(args.out).is_dir():
+            raise CliError(f"--out {args.out} exists and is not a folder")
         check_env_kwargs(args.env, env_kwargs)
         factories = controller_factories(args.env, args.controllers, args.agent, args.device)
         board = run_scoreboard(args.env, factories, args.episodes, args.seed, env_kwargs, record=not args.no_plots)

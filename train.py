@@ -29,6 +29,8 @@ import envs  # noqa: F401  (registers the environments)
 from agents.cli import CliError, StoreDict, check_env_kwargs
 
 DEFAULT_ENV = "chassis/Traction-v0"
+#: Training-env seed offset per resume (env i of a k-times resumed run: seed + k·stride + i).
+RESUME_SEED_STRIDE = 100_000
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -73,10 +75,16 @@ def resolve_run(args: argparse.Namespace) -> dict[str, Any]:
             run = yaml.safe_load(config_path.read_text())
         except yaml.YAMLError as err:
             raise CliError(f"--resume {run_dir}: config.yml is not valid YAML: {err}") from None
+        if not isinstance(run, dict) or not {"algo", "env", "seed", "n_envs", "n_timesteps", "env_kwargs", "hyperparams"} <= set(run):
+            raise CliError(f"--resume {run_dir}: config.yml lacks the keys train.py writes")
         if not (run_dir / "model.zip").is_file():
             raise CliError(f"--resume {run_dir}: no model.zip checkpoint to continue from")
+        if run["hyperparams"].get("normalize") not in (None, False) and not (run_dir / "vecnormalize.pkl").is_file():
+            raise CliError(f"--resume {run_dir}: the run normalises observations but vecnormalize.pkl is missing")
         if args.n_timesteps > 0:
             run["n_timesteps"] = args.n_timesteps
+        # A resumed run draws new training episodes instead of replaying the first ones.
+        run["resumed"] = int(run.get("resumed", 0)) + 1
         run["run_dir"] = str(run_dir)
         return run
     try:
@@ -88,6 +96,8 @@ def resolve_run(args: argparse.Namespace) -> dict[str, Any]:
     hyperparams.pop("n_envs", None)
     n_timesteps = args.n_timesteps if args.n_timesteps > 0 else int(float(hyperparams.pop("n_timesteps", 100_000)))
     hyperparams.pop("n_timesteps", None)
+    if Path(args.log_folder).exists() and not Path(args.log_folder).is_dir():
+        raise CliError(f"--log-folder {args.log_folder} exists and is not a folder")
     return {
         "algo": args.algo,
         "env": args.env,
@@ -106,17 +116,24 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
     from stable_baselines3.common.vec_env import VecNormalize
 
     from agents.evaluation import rollout
-    from agents.sb3 import AgentController, save_agent
+    from agents.sb3 import AgentController, atomic_write, save_agent
     from agents.scoreboard import make_eval_env
 
     run_dir = Path(run["run_dir"])
     eval_env = make_eval_env(run["env"], eval_episodes, run["env_kwargs"])
 
+    best_path = run_dir / "best.yml"
+
     class EvalCallback(BaseCallback):
         def __init__(self) -> None:
             super().__init__()
-            self.best = -np.inf
+            # A resumed run keeps the best score so far, so a worse model cannot replace it.
+            saved = yaml.safe_load(best_path.read_text()) if best_path.is_file() else None
+            self.best = float(saved["mean_return"]) if isinstance(saved, dict) else -np.inf
             self.next_eval = eval_freq
+
+        def _on_training_start(self) -> None:
+            self.next_eval = (self.model.num_timesteps // eval_freq + 1) * eval_freq
 
         def _on_step(self) -> bool:
             if self.num_timesteps < self.next_eval:
@@ -135,6 +152,8 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
             if mean_return > self.best:
                 self.best = mean_return
                 save_agent(self.model, venv, run_dir, prefix="best_")
+                record = {"mean_return": mean_return, "timesteps": int(self.num_timesteps)}
+                atomic_write(best_path, lambda p: Path(p).write_text(yaml.safe_dump(record)))
             return True
 
     return EvalCallback()
@@ -151,7 +170,8 @@ def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: boo
         norm = normalize_kwargs(hyperparams.pop("normalize", False))
     except ConfigError as err:
         raise CliError(str(err)) from None
-    venv = make_vec_env(run["env"], run["n_envs"], run["seed"], run["env_kwargs"])
+    env_seed = run["seed"] + RESUME_SEED_STRIDE * int(run.get("resumed", 0))
+    venv = make_vec_env(run["env"], run["n_envs"], env_seed, run["env_kwargs"])
     if norm is not None:
         venv = VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv) if resume else VecNormalize(venv, **norm)
     tensorboard = str(run_dir / "tb") if importlib.util.find_spec("tensorboard") else None
@@ -163,7 +183,7 @@ def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: boo
         except ConfigError as err:
             raise CliError(str(err)) from None
         run_dir.mkdir(parents=True, exist_ok=True)
-        atomic_write(run_dir / "config.yml", lambda p: Path(p).write_text(yaml.safe_dump(run, sort_keys=False)))
+    atomic_write(run_dir / "config.yml", lambda p: Path(p).write_text(yaml.safe_dump(run, sort_keys=False)))
     remaining = run["n_timesteps"] - model.num_timesteps
     callbacks = [make_callback(run, venv, eval_freq, eval_episodes)] if eval_freq > 0 else []
     started = time.perf_counter()

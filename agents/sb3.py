@@ -101,30 +101,44 @@ def build_model(
         return ALGORITHMS[algo](
             hyperparams.get("policy", "MlpPolicy"), venv, seed=seed, device=device, tensorboard_log=tensorboard_log, verbose=0, **kwargs
         )
-    except TypeError as err:
+    except (TypeError, ValueError, AssertionError) as err:  # SB3 checks values with asserts
         raise ConfigError(f"{algo} hyperparameters are invalid: {err}") from None
 
 
-def atomic_write(path: str | os.PathLike, write: Callable[[str], None], suffix: str = "") -> None:
-    """Call write(tmp_path), then rename over `path`: readers never see half a file."""
-    path = Path(path)
+def _temporary(path: Path) -> str:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=suffix or path.suffix)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
     os.close(fd)
+    return tmp
+
+
+def atomic_write(path: str | os.PathLike, write: Callable[[str], None]) -> None:
+    """Call write(tmp_path), then rename over `path`: readers never see half a file."""
+    save_together({Path(path): write})
+
+
+def save_together(writers: dict[Path, Callable[[str], None]]) -> None:
+    """Write every file to a temporary name first, then rename them all: a failure while
+    writing leaves the old set untouched (only the renames, microseconds, are not atomic)."""
+    temporaries: dict[Path, str] = {}
     try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        for path, write in writers.items():
+            temporaries[path] = _temporary(path)
+            write(temporaries[path])
+        for path, tmp in temporaries.items():
+            os.replace(tmp, path)
+    finally:
+        for tmp in temporaries.values():
+            if os.path.exists(tmp):
+                os.unlink(tmp)
 
 
 def save_agent(model: BaseAlgorithm, venv: VecEnv, folder: Path, prefix: str = "") -> None:
-    """Save `<prefix>model.zip` and, when normalising, `<prefix>vecnormalize.pkl` atomically."""
-    atomic_write(folder / f"{prefix}model.zip", model.save)
+    """Save `<prefix>model.zip` and, when normalising, `<prefix>vecnormalize.pkl` as a pair."""
+    writers: dict[Path, Callable[[str], None]] = {folder / f"{prefix}model.zip": model.save}
     if isinstance(venv, VecNormalize):
-        atomic_write(folder / f"{prefix}vecnormalize.pkl", venv.save)
+        writers[folder / f"{prefix}vecnormalize.pkl"] = venv.save
+    save_together(writers)
 
 
 class AgentController:

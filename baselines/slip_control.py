@@ -11,8 +11,9 @@ simulations):
 
 J_n is the inertia a driven wheel feels while the tire grips (its share of the car's mass
 reflected through the radius, scaled by 1 − λ* because V = (1 − λ*) V_w): in that mode the
-torque accelerates the car, and the loop must be designed for it. The integrator is clamped to
-the motor's torque range (anti-windup), so a saturated start does not overshoot.
+torque accelerates the car, and the loop must be designed for it. Anti-windup by conditional
+integration (the integrator holds while the motor saturates in the error's direction), so a
+saturated start does not overshoot.
 """
 
 from __future__ import annotations
@@ -93,10 +94,12 @@ class SlipRatioControl:
         wheel = obs[:, 1 : 1 + self.n_axles] * SPEED_SCALE
         error = wheel_speed_for_slip(speed, self.slip_reference(info)) - wheel
         proportional = self.kp * error
-        # Anti-windup: the integral term is kept within what the motor can add to K_p e.
         candidate = self.integral + self.ki * error * self.dt
-        self.integral = np.clip(candidate, -self.torque_max - proportional, self.torque_max - proportional)
-        self.integral = np.clip(self.integral, -self.torque_max, self.torque_max)
+        # Anti-windup by conditional integration: the integrator holds while the output is
+        # saturated and the error would push it further into saturation.
+        output = proportional + candidate
+        winding = ((output > self.torque_max) & (error > 0)) | ((output < -self.torque_max) & (error < 0))
+        self.integral = np.clip(np.where(winding, self.integral, candidate), -self.torque_max, self.torque_max)
         return np.clip((proportional + self.integral) / self.torque_max, -1.0, 1.0)
 
 

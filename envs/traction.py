@@ -92,7 +92,18 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     kwargs = dict(kwargs)
     if "surface" in kwargs and "surface_weights" not in kwargs:
         kwargs["surface_weights"] = None  # the default weights belong to the default list
-    return resolve_config("Traction-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+    config = resolve_config("Traction-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+    window, v_initial = config["speed_window"], config["v_initial"]
+    if window is not None and v_initial[1] >= window[1]:
+        raise ValueError(f"Traction-v0: v_initial={kwargs.get('v_initial', v_initial)!r} is invalid: it must stay below the speed_window's v_high {window[1]}")
+    if config["simulation_frequency"] % config["policy_frequency"]:
+        raise ValueError(
+            f"Traction-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of "
+            f"policy_frequency={config['policy_frequency']}"
+        )
+    if round(config["duration"] * config["policy_frequency"]) < 1:
+        raise ValueError(f"Traction-v0: duration={config['duration']} is invalid: shorter than one control period 1/{config['policy_frequency']} s")
+    return config
 
 
 def _surface_list(key: str, value: Any) -> tuple:
@@ -228,11 +239,6 @@ class TractionTask:
         self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
         self.n_axles = len(self.driven)
         self.driven_mask = np.asarray(vehicle.driven, dtype=np.float64)
-        if config["simulation_frequency"] % config["policy_frequency"]:
-            raise ValueError(
-                f"simulation_frequency={config['simulation_frequency']} must be a multiple of "
-                f"policy_frequency={config['policy_frequency']}"
-            )
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
@@ -418,6 +424,18 @@ def observation_bounds(n_axles: int) -> np.ndarray:
 def observation_space(n_axles: int) -> spaces.Box:
     high = observation_bounds(n_axles)
     return spaces.Box(-high, high, dtype=np.float32)
+
+
+def _with_masks(values: dict[str, Any], mask: np.ndarray, skip_masks: bool = False) -> dict[str, Any]:
+    """Gymnasium's vector-info layout: every key k gets a boolean row mask "_k"."""
+    out: dict[str, Any] = {}
+    for key, value in values.items():
+        if key.startswith("_"):
+            if not skip_masks:
+                out[key] = value
+            continue
+        out[key], out["_" + key] = value, mask.copy()
+    return out
 
 
 def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
@@ -647,47 +665,43 @@ class TractionVectorEnv(_TractionOwner, VectorEnv):
             self.task.seed(self._all, seeds)
             self._seeded = True
         elif not self._seeded:
-            self.task.seed(self._all, np.random.SeedSequence().generate_state(1, np.uint64)[0] + self._all)
+            first = int(np.random.SeedSequence().generate_state(1, np.uint32)[0])  # OS entropy
+            self.task.seed(self._all, first + self._all)
             self._seeded = True
         self.task.reset(self._all)
         return self.task.obs.copy(), self._step_info()
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Same-step autoreset, laid out like gymnasium's SyncVectorEnv in that mode: the
+        finished rows' last-step info (with `episode_metrics`) goes to `info["final_info"]`,
+        their observation to `info["final_obs"]`, and the top level holds their reset info."""
         actions = _check_action(actions, (self.num_envs, self.task.n_axles))
         obs, reward, truncated, parts = self.task.step(actions)
+        running = ~truncated
         info = self._step_info()
-        for key, value in parts.items():
-            info[key] = value
-            info["_" + key] = np.ones(self.num_envs, dtype=bool)
         done = np.flatnonzero(truncated)
         if done.size:
             final_obs = np.full(self.num_envs, None, dtype=object)
             for i, row in zip(done, obs[done]):  # only on episode ends: object array by contract
                 final_obs[i] = row.copy()
             metrics = self.task.episode_metrics(done)
-            mask = np.zeros(self.num_envs, dtype=bool)
-            mask[done] = True
-            final_metrics: dict[str, np.ndarray] = {}
+            full_metrics = {}
             for key, value in metrics.items():
-                full = np.full(self.num_envs, np.nan)
-                full[done] = value
-                final_metrics[key], final_metrics["_" + key] = full, mask
-            info["final_obs"], info["_final_obs"] = final_obs, mask
-            info["final_info"] = {"episode_metrics": final_metrics, "_episode_metrics": mask}
-            info["_final_info"] = mask
+                full_metrics[key] = np.full(self.num_envs, np.nan)
+                full_metrics[key][done] = value
+            final_info = _with_masks({**info, **parts}, truncated, skip_masks=True)
+            final_info["episode_metrics"], final_info["_episode_metrics"] = _with_masks(full_metrics, truncated), truncated
+            info["final_obs"], info["_final_obs"] = final_obs, truncated.copy()
+            info["final_info"], info["_final_info"] = final_info, truncated.copy()
             self.task.reset(done)
             obs = self.task.obs
+            info["oracle_slip_peak"] = self.task.slip_peak.copy()  # the new episodes' roads
+        info.update(_with_masks(parts, running))
         terminated = np.zeros(self.num_envs, dtype=bool)
         return obs.copy(), reward.astype(np.float64), terminated, truncated.copy(), info
 
     def _step_info(self) -> dict[str, Any]:
-        ones = np.ones(self.num_envs, dtype=bool)
-        return {
-            "dt": np.full(self.num_envs, self.task.dt),
-            "_dt": ones,
-            "oracle_slip_peak": self.task.slip_peak.copy(),
-            "_oracle_slip_peak": ones,
-        }
+        return _with_masks({"dt": np.full(self.num_envs, self.task.dt), "oracle_slip_peak": self.task.slip_peak.copy()}, np.ones(self.num_envs, dtype=bool))
 
     def trace_signals(self) -> dict[str, np.ndarray]:
         """True physical signals of every sub-env now (for plots; not an observation)."""

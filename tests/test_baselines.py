@@ -68,8 +68,11 @@ def test_src_gains_follow_pole_placement():
     env = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point")
     src = SlipRatioControl(env, natural_frequency=15.0)
     v = env.vehicle
-    inertia = np.asarray(v.wheel_inertia) + v.mass / 4 * v.wheel_radius**2 * (1 - 0.16)
-    np.testing.assert_allclose(src.kp, 2 * 15 * inertia / v.wheel_radius)
-    np.testing.assert_allclose(src.ki, 15**2 * inertia / v.wheel_radius)
+    # Closed loop of the PI with the nominal wheel model (J_n / r) dV_w/dt = T / r, J_n the
+    # adhesion inertia J_w + (M/4) r² (1 − λ*): J_n/r s² + K_p s + K_i = 0 → double pole −15.
+    nominal = np.asarray(v.wheel_inertia) + v.mass / 4 * v.wheel_radius**2 * (1 - 0.16)
+    for axle in range(2):
+        poles = np.roots([nominal[axle] / v.wheel_radius, src.kp[axle], src.ki[axle]])
+        np.testing.assert_allclose(poles, [-15.0, -15.0], rtol=1e-6)
     with pytest.raises(ValueError, match="slip_target"):
         SlipRatioControl(env, slip_target=1.5)

@@ -37,10 +37,17 @@ def test_train_writes_a_complete_run_folder(trained_run):
 
 
 def test_train_resume_continues_the_run(trained_run):
-    assert train.main(["--resume", str(trained_run), "-n", "3072", "--eval-freq", "0", "--score-episodes", "0"]) == 0
     from agents.sb3 import load_agent
 
-    assert load_agent("ppo", trained_run / "model.zip").model.num_timesteps >= 3072
+    before = yaml.safe_load((trained_run / "best.yml").read_text())
+    start = load_agent("ppo", trained_run / "model.zip").model.num_timesteps
+    assert train.main(["--resume", str(trained_run), "-n", "3072", "--eval-freq", "512", "--eval-episodes", "2", "--score-episodes", "0"]) == 0
+    assert load_agent("ppo", trained_run / "model.zip").model.num_timesteps >= 3072 > start
+    config = yaml.safe_load((trained_run / "config.yml").read_text())
+    assert config["n_timesteps"] == 3072 and config["resumed"] == 1  # a later --resume knows the new budget
+    after = yaml.safe_load((trained_run / "best.yml").read_text())
+    assert after["mean_return"] >= before["mean_return"]  # the best model is only replaced by a better one
+    assert after["timesteps"] == before["timesteps"] or after["timesteps"] > start
 
 
 def test_evaluate_end_to_end_csv_schema(trained_run, tmp_path):
@@ -71,15 +78,23 @@ def test_evaluate_end_to_end_csv_schema(trained_run, tmp_path):
         (["train.py", "--env-kwargs", "duration:-1.0"], "duration"),
         (["train.py", "--conf-file", "MALFORMED"], "not valid YAML"),
         (["train.py", "--resume", "/nonexistent/run"], "no config.yml"),
+        (["train.py", "--conf-file", "BADVALUE", "-n", "64"], "hyperparameters are invalid"),
+        (["evaluate.py", "--out", "FILE"], "is not a folder"),
+        (["evaluate.py", "--env-kwargs", "vehicle_params:{'mass':0}"], "mass"),
     ],
 )
 def test_cli_errors_are_one_line_and_write_nothing(tmp_path, args, message):
+    bad = tmp_path / "bad.yml"
     if "MALFORMED" in args:
-        bad = tmp_path / "bad.yml"
         bad.write_text("chassis/Traction-v0:\n  n_envs: [1,\n")
-        args = [str(bad) if a == "MALFORMED" else a for a in args]
+    if "BADVALUE" in args:
+        bad.write_text("chassis/Traction-v0:\n  n_envs: 2\n  policy: MlpPolicy\n  batch_size: -5\n")
+    args = [str(bad) if a in ("MALFORMED", "BADVALUE") else a for a in args]
     out = tmp_path / "out"
     extra = ["--out", str(out)] if args[0] == "evaluate.py" else ["-f", str(out)]
+    if "FILE" in args:
+        out.write_text("not a folder")
+        args, extra, out = [str(out) if a == "FILE" else a for a in args], [], tmp_path / "never"
     result = run_cli(*args, *extra)
     assert result.returncode != 0
     errors = [line for line in result.stderr.splitlines() if ": error: " in line]

@@ -25,10 +25,10 @@ def test_adapter_maps_final_obs_and_truncation():
         if dones.any():
             break
     assert step == 9 and dones.all()  # 0.02 s at 500 Hz = 10 steps
-    for info in infos:
+    for i, info in enumerate(infos):
         assert info["TimeLimit.truncated"] is True
         assert info["terminal_observation"].shape == (8,)
-        assert not np.array_equal(info["terminal_observation"], obs[0])  # obs is already the reset one
+        assert not np.array_equal(info["terminal_observation"], obs[i])  # obs is already the reset one
         assert set(info["episode_metrics"]) >= {"mean_accel", "limit_ratio"}
 
 

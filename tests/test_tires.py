@@ -23,6 +23,8 @@ def test_slip_ratio_definition_and_bounds():
     assert lam[3] == 0.0
     assert np.all(np.abs(lam) <= 1.0)
     assert lam[4] == pytest.approx(1.0)  # wheel spinning on a car at rest
+    # Wheel and car in opposite directions: the formula's ±2 is clipped to a full slide.
+    np.testing.assert_array_equal(slip_ratio(np.array([-1.0, 1.0]), np.array([1.0, -2.0])), [-1.0, 1.0])
 
 
 def test_slip_slope_matches_finite_difference():

@@ -35,7 +35,7 @@ def test_registration_forms_and_vector_modes():
 
 def test_vector_sub_env_equals_single_env_step_by_step():
     """Sub-env i reset with seed s ≡ single env reset with seed s + i, across an autoreset."""
-    kwargs = dict(duration=0.1, speed_noise_std=0.05, accel_noise_std=0.1)
+    kwargs = dict(duration=0.1, speed_noise_std=0.05, accel_noise_std=0.1, v_initial=15.0, patch_start=1.0)
     n, seed = 3, 11
     vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make(ENV_ID, **kwargs) for _ in range(n)]
@@ -49,10 +49,17 @@ def test_vector_sub_env_equals_single_env_step_by_step():
             obs, reward, _, truncated, info = env.step(actions[step, i])
             assert reward == v_rew[i] and truncated == v_trunc[i]
             if truncated:
+                final = v_info["final_info"]
                 np.testing.assert_array_equal(v_info["final_obs"][i], obs)
                 for key in METRICS:
-                    np.testing.assert_equal(v_info["final_info"]["episode_metrics"][key][i], info["episode_metrics"][key])
-                obs, _ = env.reset()
+                    np.testing.assert_equal(final["episode_metrics"][key][i], info["episode_metrics"][key])
+                assert final["reward_accel"][i] == info["reward_accel"] and final["_reward_accel"][i]
+                np.testing.assert_array_equal(final["oracle_slip_peak"][i], info["oracle_slip_peak"])
+                obs, info = env.reset()  # the vector env's top-level info is the reset info
+                assert not v_info["_reward_accel"][i]
+            else:
+                assert v_info["reward_accel"][i] == info["reward_accel"]
+            np.testing.assert_array_equal(v_info["oracle_slip_peak"][i], info["oracle_slip_peak"])
             s_obs[i] = obs
 
 
@@ -82,6 +89,13 @@ def test_reset_seed_determines_the_episode():
         ({"friction_map": [(10, 5, 0.2)]}, "friction_map"),
         ({"policy_frequency": 300}, "simulation_frequency"),
         ({"vehicle_params": {"masss": 3}}, "masss"),
+        ({"vehicle_params": {"mass": 0}}, "mass"),
+        ({"vehicle_params": {"wheel_radius": -0.3}}, "wheel_radius"),
+        ({"vehicle_params": {"mass": "heavy"}}, "mass"),
+        ({"vehicle_params": {"wheel_inertia": (1.0,)}}, "wheel_inertia"),
+        ({"vehicle_params": {"driven": (False, False)}}, "driven"),
+        ({"speed_window": (10.0, 15.0), "v_initial": 16.0}, "v_initial"),
+        ({"duration": 0.01, "policy_frequency": 10, "simulation_frequency": 10}, "duration"),
         ({"surface": ["snow", "ice"], "surface_weights": [1.0]}, "surface_weights"),
     ],
 )
@@ -173,3 +187,11 @@ def test_no_nan_or_inf_under_random_bounded_actions(vehicle, surface, patch, v0,
         if truncated.any():
             for key in ("mean_accel", "traction_efficiency", "peak_slip", "oracle_mean_accel"):
                 assert np.all(np.isfinite(info["final_info"]["episode_metrics"][key]))
+
+
+def test_unseeded_resets_draw_fresh_episodes():
+    a = gym.make_vec(ENV_ID, num_envs=4, vectorization_mode="vector_entry_point")
+    b = gym.make_vec(ENV_ID, num_envs=4, vectorization_mode="vector_entry_point")
+    obs_a, obs_b = a.reset()[0], b.reset()[0]
+    assert np.all(np.isfinite(obs_a)) and not np.array_equal(obs_a, obs_b)  # OS entropy, not seed 0
+    assert not np.array_equal(obs_a, a.reset()[0])  # a later reset continues the streams

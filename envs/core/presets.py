@@ -130,13 +130,41 @@ E_RUNNER_TRACK: Surface = burckhardt_surface("e_runner_track", 0.9140, 86.99, 0.
 register_surface(E_RUNNER_TRACK)
 
 
+#: Fields that may be zero (the rest must be positive); all must be finite.
+NON_NEGATIVE_FIELDS = ("drag_a", "drag_b", "drag_c", "downforce_coeff")
+
+
+def _check_field(key: str, value: Any, default: Any) -> Any:
+    """Validate one VehicleParams override against the type of its default."""
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+
+    low = "0 <=" if key in NON_NEGATIVE_FIELDS else "0 <"
+    if isinstance(default, tuple) and isinstance(default[0], bool):
+        if not (isinstance(value, (list, tuple)) and len(value) == 2 and all(isinstance(v, bool) for v in value) and any(value)):
+            raise ValueError(f"vehicle_params {key}={value!r} is invalid: expected (front, rear) booleans, at least one True")
+        return tuple(value)
+    if isinstance(default, tuple):
+        if not (isinstance(value, (list, tuple)) and len(value) == 2 and all(number(v) and v > 0 for v in value)):
+            raise ValueError(f"vehicle_params {key}={value!r} is invalid: expected a (front, rear) pair of positive numbers")
+        return tuple(float(v) for v in value)
+    ok = number(value) and (value >= 0 if key in NON_NEGATIVE_FIELDS else value > 0)
+    if key == "lambda_p0":
+        ok = ok and value < 1
+    if not ok:
+        raise ValueError(f"vehicle_params {key}={value!r} is invalid: expected a finite number with {low} value" + (" < 1" if key == "lambda_p0" else ""))
+    return float(value)
+
+
 def vehicle_from_config(name: str, overrides: dict[str, Any] | None = None) -> VehicleParams:
-    """A preset by name, with field overrides (each validated by name)."""
+    """A preset by name, with field overrides (each validated by name, type and range)."""
     if name not in VEHICLES:
         raise ValueError(f"vehicle={name!r} is not a preset; choose one of {sorted(VEHICLES)}")
-    overrides = overrides or {}
+    preset = VEHICLES[name]
     known = {f.name for f in fields(VehicleParams)} - {"name"}
-    for key in overrides:
+    checked = {}
+    for key, value in (overrides or {}).items():
         if key not in known:
             raise ValueError(f"vehicle_params key {key!r} is unknown; allowed: {sorted(known)}")
-    return replace(VEHICLES[name], **overrides)
+        checked[key] = _check_field(key, value, getattr(preset, key))
+    return replace(preset, **checked)

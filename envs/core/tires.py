@@ -24,27 +24,29 @@ def slip_ratio(wheel_speed: np.ndarray, vehicle_speed: np.ndarray) -> np.ndarray
         vehicle_speed: ground speed of the wheel centre V [m/s].
 
     Returns:
-        λ in [−1, 1]; positive when driving (V_w > V), negative when braking.
+        λ in [−1, 1]; positive when driving (V_w > V), negative when braking. When wheel and
+        car move in opposite directions the formula gives |λ| up to 2; that is clipped to 1
+        (a wheel spinning backwards is fully sliding, and the λ-μ curves end at |λ| = 1).
     """
-    denominator = np.maximum(np.maximum(np.abs(wheel_speed), np.abs(vehicle_speed)), SLIP_SPEED_FLOOR)
-    return (wheel_speed - vehicle_speed) / denominator
+    return slip_ratio_and_slope(wheel_speed, vehicle_speed)[0]
 
 
 def slip_ratio_and_slope(
     wheel_speed: np.ndarray, vehicle_speed: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Slip ratio and its derivative ∂λ/∂V_w (needed by the implicit wheel update).
+    """Slip ratio (see `slip_ratio`) and its derivative ∂λ/∂V_w (for the implicit wheel update).
 
     In the driving branch (|V_w| is the denominator) λ = 1 − V/V_w and ∂λ/∂V_w = V/V_w²;
-    in the braking branch (|V| or the floor is the denominator) ∂λ/∂V_w = 1/denominator.
+    in the braking branch (|V| or the floor is the denominator) ∂λ/∂V_w = 1/denominator;
+    where λ is clipped the derivative is 0.
     """
     abs_wheel = np.abs(wheel_speed)
     other = np.maximum(np.abs(vehicle_speed), SLIP_SPEED_FLOOR)
-    denominator = np.maximum(abs_wheel, other)
-    slip = (wheel_speed - vehicle_speed) / denominator
-    inv = 1.0 / denominator
+    inv = 1.0 / np.maximum(abs_wheel, other)
+    raw = (wheel_speed - vehicle_speed) * inv
+    slip = np.minimum(np.maximum(raw, -1.0), 1.0)
     slope = np.where(abs_wheel >= other, vehicle_speed * np.sign(wheel_speed) * inv * inv, inv)
-    return slip, slope
+    return slip, np.where(slip == raw, slope, 0.0)
 
 
 def wheel_speed_for_slip(vehicle_speed: np.ndarray, slip: np.ndarray) -> np.ndarray:
