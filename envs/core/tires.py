@@ -16,6 +16,15 @@ import numpy as np
 SLIP_SPEED_FLOOR = 0.1
 
 
+def _slip_terms(wheel_speed: np.ndarray, vehicle_speed: np.ndarray) -> tuple[np.ndarray, ...]:
+    """λ (clipped), the unclipped ratio, |V_w|, the floored |V| and 1/denominator."""
+    abs_wheel = np.abs(wheel_speed)
+    other = np.maximum(np.abs(vehicle_speed), SLIP_SPEED_FLOOR)
+    inv = 1.0 / np.maximum(abs_wheel, other)
+    raw = (wheel_speed - vehicle_speed) * inv
+    return np.minimum(np.maximum(raw, -1.0), 1.0), raw, abs_wheel, other, inv
+
+
 def slip_ratio(wheel_speed: np.ndarray, vehicle_speed: np.ndarray) -> np.ndarray:
     """Longitudinal slip ratio λ = (V_w − V) / max(|V_w|, |V|) (Fuse-thesis eqs. 2-15, 3-1).
 
@@ -28,7 +37,7 @@ def slip_ratio(wheel_speed: np.ndarray, vehicle_speed: np.ndarray) -> np.ndarray
         car move in opposite directions the formula gives |λ| up to 2; that is clipped to 1
         (a wheel spinning backwards is fully sliding, and the λ-μ curves end at |λ| = 1).
     """
-    return slip_ratio_and_slope(wheel_speed, vehicle_speed)[0]
+    return _slip_terms(wheel_speed, vehicle_speed)[0]
 
 
 def slip_ratio_and_slope(
@@ -40,13 +49,9 @@ def slip_ratio_and_slope(
     in the braking branch (|V| or the floor is the denominator) ∂λ/∂V_w = 1/denominator;
     where λ is clipped the derivative is 0.
     """
-    abs_wheel = np.abs(wheel_speed)
-    other = np.maximum(np.abs(vehicle_speed), SLIP_SPEED_FLOOR)
-    inv = 1.0 / np.maximum(abs_wheel, other)
-    raw = (wheel_speed - vehicle_speed) * inv
-    slip = np.minimum(np.maximum(raw, -1.0), 1.0)
+    slip, raw, abs_wheel, other, inv = _slip_terms(wheel_speed, vehicle_speed)
     slope = np.where(abs_wheel >= other, vehicle_speed * np.sign(wheel_speed) * inv * inv, inv)
-    return slip, np.where(slip == raw, slope, 0.0)
+    return slip, slope * (slip == raw)
 
 
 def wheel_speed_for_slip(vehicle_speed: np.ndarray, slip: np.ndarray) -> np.ndarray:
