@@ -195,3 +195,23 @@ def test_unseeded_resets_draw_fresh_episodes():
     obs_a, obs_b = a.reset()[0], b.reset()[0]
     assert np.all(np.isfinite(obs_a)) and not np.array_equal(obs_a, obs_b)  # OS entropy, not seed 0
     assert not np.array_equal(obs_a, a.reset()[0])  # a later reset continues the streams
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    mass=st.sampled_from([100.0, 847.0, 5000.0]),
+    inertia=st.sampled_from([(0.1, 0.1), (10.0, 10.0)]),
+    torque=st.sampled_from([(10.0, 10.0), (5000.0, 5000.0)]),
+    cg_height=st.sampled_from([0.05, 0.8]),
+    radius=st.sampled_from([0.15, 0.6]),
+    seed=st.integers(0, 2**31),
+)
+def test_no_nan_at_vehicle_parameter_edges(mass, inertia, torque, cg_height, radius, seed):
+    params = dict(mass=mass, wheel_inertia=inertia, motor_torque_max=torque, cg_height=cg_height, wheel_radius=radius)
+    env = TractionVectorEnv(num_envs=4, vehicle_params=params, surface=["dry_cobblestone", "ice"], duration=0.4, v_initial=(0.0, 30.0))
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        obs, reward, _, _, _ = env.step(rng.choice([-1.0, 1.0], size=(4, 2)))
+        assert np.all(np.isfinite(obs)) and np.all(np.isfinite(reward))
+        assert np.all(np.isfinite(env.task.state.wheel_speed)) and np.all(np.isfinite(env.task.state.speed))
