@@ -62,10 +62,6 @@ class VehicleParams:
         """Indices (0 front, 1 rear) of the driven axles."""
         return np.flatnonzero(np.asarray(self.driven))
 
-    @property
-    def drive_layout(self) -> str:
-        return {(True, True): "4wd", (True, False): "fwd", (False, True): "rwd"}[self.driven]
-
     def with_drive(self, layout: str) -> "VehicleParams":
         driven = {"4wd": (True, True), "fwd": (True, False), "rwd": (False, True)}[layout]
         return replace(self, driven=driven)
