@@ -25,8 +25,8 @@ def test_registration_forms_and_vector_modes():
     assert isinstance(gym.make("envs:chassis/Traction-v0").unwrapped, TractionEnv)
     native = gym.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point")
     assert isinstance(native, TractionVectorEnv)
-    for mode in ("sync", "async"):
-        vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode)
+    for mode, kwargs in (("sync", {}), ("async", {}), ("async", {"context": "spawn"})):  # spawn: fresh interpreters
+        vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode, vector_kwargs=kwargs)
         obs, _ = vec.reset(seed=0)
         obs2, reward, *_ = vec.step(np.ones((2, 2)))
         assert obs.shape == obs2.shape == (2, 8) and np.all(np.isfinite(reward))
