@@ -52,23 +52,24 @@ def _accelerations(speed: np.ndarray, mu_max: np.ndarray, v: VehicleParams) -> t
     return (grip - resistance) / v.mass, -(grip + resistance) / v.mass
 
 
-def _integrate(positions: np.ndarray, dx: np.ndarray, mu: np.ndarray, v0: np.ndarray, v: VehicleParams, braking: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Speeds and times along the grid (N, G) under full traction (forward from the first
-    point) or full braking (backward from the last point; times then count to the end).
+def _integrate(
+    positions: np.ndarray, dx: np.ndarray, mu: np.ndarray, v0: np.ndarray, v: VehicleParams, braking: bool, backward: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """Speeds and times along the grid (N, G) under full traction or full braking, from the
+    first point forward or from the last point backward (times then count to the end).
 
     Heun's method on E = V²; μ is held at the value of the interval's start (as the map is
     piecewise constant, a patch edge costs at most one grid step of error).
     """
     n_points = positions.shape[1]
-    order = range(n_points - 1, 0, -1) if braking else range(n_points - 1)
     energy = np.zeros_like(positions)
     times = np.zeros_like(positions)
-    start = n_points - 1 if braking else 0
+    start = n_points - 1 if backward else 0
     energy[:, start] = v0 * v0
-    sign = -1.0 if braking else 1.0  # braking runs backwards in X: d(V²)/d(−X) = −2 a_brake
+    sign = -1.0 if backward else 1.0  # d(V²)/d(−X) = −2a when integrating backwards
     pick = 1 if braking else 0
-    for k in order:  # loop over the space grid, not environments
-        nxt = k - 1 if braking else k + 1
+    for k in (range(n_points - 1, 0, -1) if backward else range(n_points - 1)):  # space grid, not envs
+        nxt = k - 1 if backward else k + 1
         cell_mu = mu[:, min(k, nxt)]
         e0 = energy[:, k]
         a0 = _accelerations(np.sqrt(np.maximum(e0, 0.0)), cell_mu, v)[pick]
@@ -97,8 +98,8 @@ def bang_bang_plan(
     """Optimal bang-bang maneuver on `road` (the map the planner believes), batched."""
     positions, dx = _grid(x_initial, x_final, step)
     mu = friction_on_grid(road, positions)
-    v_traction, t_traction = _integrate(positions, dx, mu, v_initial, v, braking=False)
-    v_limit, t_to_go = _integrate(positions, dx, mu, v_final, v, braking=True)
+    v_traction, t_traction = _integrate(positions, dx, mu, v_initial, v, braking=False, backward=False)
+    v_limit, t_to_go = _integrate(positions, dx, mu, v_final, v, braking=True, backward=True)
     gap = v_traction - v_limit
     feasible = gap[:, 0] <= 1e-9
     crossed = gap >= 0.0
@@ -134,13 +135,8 @@ def arrival_speed(
     """Speed at x_final when a plan's switch point is flown on the true `road`:
     full traction up to x_switch, then full braking (ideal force limit)."""
     positions, dx = _grid(x_initial, x_switch, step)
-    v_switch = _integrate(positions, dx, friction_on_grid(road, positions), v_initial, v, braking=False)[0][:, -1]
-    positions, dx = _grid(x_switch, x_final, step)
-    energy = v_switch * v_switch
     mu = friction_on_grid(road, positions)
-    for k in range(positions.shape[1] - 1):  # braking forward in X: d(V²)/dX = 2 a_brake
-        a0 = _accelerations(np.sqrt(energy), mu[:, k], v)[1]
-        trial = np.maximum(energy + 2.0 * a0 * dx, 0.0)
-        a1 = _accelerations(np.sqrt(trial), mu[:, k], v)[1]
-        energy = np.maximum(energy + dx * (a0 + a1), 0.0)
-    return np.sqrt(energy)
+    v_switch = _integrate(positions, dx, mu, v_initial, v, braking=False, backward=False)[0][:, -1]
+    positions, dx = _grid(x_switch, x_final, step)
+    mu = friction_on_grid(road, positions)
+    return _integrate(positions, dx, mu, v_switch, v, braking=True, backward=False)[0][:, -1]
