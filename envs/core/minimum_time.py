@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core.longitudinal import GRAVITY
+from envs.core.longitudinal import GRAVITY, VehicleArrays, driving_resistance
 from envs.core.presets import VehicleParams
 from envs.core.roads import MU_MAX, RoadBatch, surface_at
 
@@ -45,15 +45,15 @@ def _grid(x_initial: np.ndarray, x_final: np.ndarray, step: float) -> tuple[np.n
     return positions, (x_final - x_initial) / (n_points - 1)
 
 
-def _accelerations(speed: np.ndarray, mu_max: np.ndarray, v: VehicleParams) -> tuple[np.ndarray, np.ndarray]:
+def _accelerations(speed: np.ndarray, mu_max: np.ndarray, v: VehicleArrays) -> tuple[np.ndarray, np.ndarray]:
     """(full-traction, full-braking) accelerations at speed V ≥ 0 on friction μmax."""
     grip = mu_max * v.mass * GRAVITY * (1.0 + v.downforce_coeff * speed * speed)
-    resistance = v.drag_a + v.drag_b * speed + v.drag_c * speed * speed
+    resistance = driving_resistance(speed, v)  # eq. 3-5 (V ≥ 0 here)
     return (grip - resistance) / v.mass, -(grip + resistance) / v.mass
 
 
 def _integrate(
-    positions: np.ndarray, dx: np.ndarray, mu: np.ndarray, v0: np.ndarray, v: VehicleParams, braking: bool, backward: bool
+    positions: np.ndarray, dx: np.ndarray, mu: np.ndarray, v0: np.ndarray, v: VehicleArrays, braking: bool, backward: bool
 ) -> tuple[np.ndarray, np.ndarray]:
     """Speeds and times along the grid (N, G) under full traction or full braking, from the
     first point forward or from the last point backward (times then count to the end).
@@ -88,7 +88,7 @@ def friction_on_grid(road: RoadBatch, positions: np.ndarray) -> np.ndarray:
 
 def bang_bang_plan(
     road: RoadBatch,
-    v: VehicleParams,
+    vehicle: VehicleParams,
     x_initial: np.ndarray,
     v_initial: np.ndarray,
     x_final: np.ndarray,
@@ -96,6 +96,7 @@ def bang_bang_plan(
     step: float = 0.005,
 ) -> BangBangPlan:
     """Optimal bang-bang maneuver on `road` (the map the planner believes), batched."""
+    v = VehicleArrays.from_params(vehicle)
     positions, dx = _grid(x_initial, x_final, step)
     mu = friction_on_grid(road, positions)
     v_traction, t_traction = _integrate(positions, dx, mu, v_initial, v, braking=False, backward=False)
@@ -125,7 +126,7 @@ def bang_bang_plan(
 
 def arrival_speed(
     road: RoadBatch,
-    v: VehicleParams,
+    vehicle: VehicleParams,
     x_initial: np.ndarray,
     v_initial: np.ndarray,
     x_switch: np.ndarray,
@@ -134,6 +135,7 @@ def arrival_speed(
 ) -> np.ndarray:
     """Speed at x_final when a plan's switch point is flown on the true `road`:
     full traction up to x_switch, then full braking (ideal force limit)."""
+    v = VehicleArrays.from_params(vehicle)
     positions, dx = _grid(x_initial, x_switch, step)
     mu = friction_on_grid(road, positions)
     v_switch = _integrate(positions, dx, mu, v_initial, v, braking=False, backward=False)[0][:, -1]
