@@ -1,19 +1,9 @@
 """Traction baselines for chassis/Traction-v0: full throttle and slip ratio control (SRC).
 
-SRC (Fuse-thesis Fig. 18, DESIGN §2.2): the wheel-speed reference realising the slip target,
-V_w* = V/(1 − λ*) when driving (V_w* = V(1 + λ*) when braking, `wheel_speed_for_slip`), and
-a PI controller on V_w* − V_w per driven axle, gains by pole placement on the nominal wheel
-model (J_n/r) dV_w/dt = T/r with a double closed-loop pole at ω_n (15 rad/s, the thesis'
-simulations):
-
-    T = K_p e + K_i ∫e,  K_p = 2 ζ ω_n J_n / r,  K_i = ω_n² J_n / r,
-    J_n = J_w + (M / n_driven_wheels) r² (1 − λ*)
-
-J_n is the inertia a driven wheel feels while the tire grips (its share of the car's mass
-reflected through the radius, scaled by 1 − λ* because V = (1 − λ*) V_w): in that mode the
-torque accelerates the car, and the loop must be designed for it. Anti-windup by conditional
-integration (the integrator holds while the motor saturates in the error's direction), so a
-saturated start does not overshoot.
+SRC (Fuse-thesis Fig. 18, DESIGN §2.2): the wheel-speed reference V_w* = V/(1 − λ*) and a PI
+controller per driven axle with a double closed-loop pole at ω_n (15 rad/s, the thesis'
+simulations). The law and its pole-placement gains are `envs.core.slip_control` (shared with
+the bang-bang baseline and the friction-estimation run).
 """
 
 from __future__ import annotations
@@ -22,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from envs.core.slip_control import pi_torque, src_gains
 from envs.core.tires import wheel_speed_for_slip
 from envs.traction import SPEED_SCALE
 
@@ -69,15 +60,8 @@ class SlipRatioControl:
         self.slip_target = np.asarray(vehicle.lambda_p0 if slip_target is None else slip_target, dtype=np.float64)
         if not np.all(np.abs(self.slip_target) < 0.9):
             raise ValueError(f"slip_target={slip_target!r} is invalid: expected slip ratios in (-0.9, 0.9)")
-        if natural_frequency <= 0 or damping <= 0:
-            raise ValueError("natural_frequency and damping must be positive")
-        radius = vehicle.wheel_radius
         self.torque_max = np.asarray(vehicle.motor_torque_max)[self.driven]
-        wheel_inertia = np.asarray(vehicle.wheel_inertia)[self.driven]
-        driven_wheels = 2 * self.n_axles
-        nominal_inertia = wheel_inertia + vehicle.mass / driven_wheels * radius**2 * (1.0 - np.abs(self.slip_target))
-        self.kp = 2.0 * damping * natural_frequency * nominal_inertia / radius
-        self.ki = natural_frequency**2 * nominal_inertia / radius
+        self.kp, self.ki = src_gains(vehicle, self.driven, self.slip_target, natural_frequency, damping, 2 * self.n_axles)
         self.integral = np.zeros((0, self.n_axles))
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
@@ -93,14 +77,8 @@ class SlipRatioControl:
         speed = obs[:, 0:1] * SPEED_SCALE
         wheel = obs[:, 1 : 1 + self.n_axles] * SPEED_SCALE
         error = wheel_speed_for_slip(speed, self.slip_reference(info)) - wheel
-        proportional = self.kp * error
-        candidate = self.integral + self.ki * error * self.dt
-        # Anti-windup by conditional integration: the integrator holds while the output is
-        # saturated and the error would push it further into saturation.
-        output = proportional + candidate
-        winding = ((output > self.torque_max) & (error > 0)) | ((output < -self.torque_max) & (error < 0))
-        self.integral = np.clip(np.where(winding, self.integral, candidate), -self.torque_max, self.torque_max)
-        return np.clip((proportional + self.integral) / self.torque_max, -1.0, 1.0)
+        torque, self.integral = pi_torque(error, self.integral, self.kp, self.ki, self.dt, self.torque_max)
+        return torque / self.torque_max
 
 
 class SlipRatioControlOracle(SlipRatioControl):

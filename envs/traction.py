@@ -5,12 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space
 
+from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.config import choice, number, number_or_range, optional, resolve_config, speed_window
 from envs.core import longitudinal as lon
 from envs.core import rng
@@ -274,6 +272,10 @@ class TractionTask:
         self.obs_low = -self.obs_high
         self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
         self._noisy = config["speed_noise_std"] > 0 or config["accel_noise_std"] > 0
+        self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
+        self.single_observation_space = observation_space(self.n_axles)
+        self.primary_metric = ("mean_accel", 1.0)
+        self.dt_column = np.full(num_envs, self.dt)
 
     # ---------------------------------------------------------------- reset
     def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
@@ -338,8 +340,8 @@ class TractionTask:
         return window.result(rows, np.full(n, duration), ideal.speed, speed)
 
     # ---------------------------------------------------------------- step
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; returns (obs, reward, truncated, components)."""
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
         action = np.minimum(np.maximum(action, -1.0), 1.0)
         # (N, A) → (N, 2): with one driven axle the column broadcasts; the undriven axle's
         # torque limit is zero.
@@ -362,7 +364,17 @@ class TractionTask:
         self.slip_peak = record.slip_peak[:, self.driven_columns]
         self._observe(slice(None), record.mean_accel)
         truncated = self.steps >= self.max_steps
-        return self.obs, accel_term + rate_term, truncated, {"reward_accel": accel_term, "reward_action_rate": rate_term}
+        parts = {"reward_accel": accel_term, "reward_action_rate": rate_term}
+        return self.obs, accel_term + rate_term, np.zeros_like(truncated), truncated, parts
+
+    def step_info(self) -> dict[str, np.ndarray]:
+        """Per-step info: the control period and, privileged, the true peak slip per axle."""
+        return {"dt": self.dt_column.copy(), "oracle_slip_peak": self.slip_peak.copy()}
+
+    def render_frame(self, i: int) -> np.ndarray:
+        from envs.render_traction import render_frame
+
+        return render_frame(self, i)
 
     def _observe(self, index: Any, accel: np.ndarray, reset: bool = False) -> None:
         """Sensors → scaled observation rows (speeds, accelerometer, slips, previous action).
@@ -422,20 +434,7 @@ def observation_bounds(n_axles: int) -> np.ndarray:
 
 
 def observation_space(n_axles: int) -> spaces.Box:
-    high = observation_bounds(n_axles)
-    return spaces.Box(-high, high, dtype=np.float32)
-
-
-def _with_masks(values: dict[str, Any], mask: np.ndarray, skip_masks: bool = False) -> dict[str, Any]:
-    """Gymnasium's vector-info layout: every key k gets a boolean row mask "_k"."""
-    out: dict[str, Any] = {}
-    for key, value in values.items():
-        if key.startswith("_"):
-            if not skip_masks:
-                out[key] = value
-            continue
-        out[key], out["_" + key] = value, mask.copy()
-    return out
+    return box(observation_bounds(n_axles))
 
 
 def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
@@ -443,44 +442,11 @@ def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
     return low + (high - low) * u
 
 
-def _check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
-    array = np.asarray(action, dtype=np.float64)
-    if array.shape != shape:
-        try:
-            array = array.reshape(shape)
-        except ValueError:
-            raise ValueError(f"action has shape {np.shape(action)}, expected {shape}") from None
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"action contains NaN or inf: {array}")
-    return array
+def make_task(num_envs: int, kwargs: dict[str, Any]) -> TractionTask:
+    return TractionTask(num_envs, make_config(kwargs))
 
 
-class _TractionOwner:
-    """What the single and the vector env share: configuration, batched task, the car's data."""
-
-    task: TractionTask
-
-    def _build(self, num_envs: int, render_mode: str | None, kwargs: dict[str, Any]) -> int:
-        """Validate, build the task; returns the number of driven axles (the action size)."""
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
-        self.config = make_config(kwargs)
-        self.task = TractionTask(num_envs, self.config)
-        self.render_mode = render_mode
-        return self.task.n_axles
-
-    @property
-    def vehicle(self) -> VehicleParams:
-        """The car's public data (what its engineer knows): not privileged."""
-        return self.task.vehicle
-
-    @property
-    def dt(self) -> float:
-        """Control period [s]."""
-        return self.task.dt
-
-
-class TractionEnv(_TractionOwner, gym.Env):
+class TractionEnv(TaskEnv):
     """
     ## Description
 
@@ -601,115 +567,10 @@ class TractionEnv(_TractionOwner, gym.Env):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
-
-    def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        n = self._build(1, render_mode, kwargs)
-        self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
-        self.observation_space = observation_space(n)
-        self._index = np.zeros(1, dtype=np.int64)
-        self._needs_seed = True
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
-        super().reset(seed=seed)
-        if seed is not None or self._needs_seed:
-            first = seed if seed is not None else int(self.np_random.integers(2**62))
-            self.task.seed(self._index, np.array([first]))
-            self._needs_seed = False
-        self.task.reset(self._index)
-        return self.task.obs[0].copy(), self._step_info()
-
-    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
-        action = _check_action(action, (1, self.task.n_axles))
-        obs, reward, truncated, parts = self.task.step(action)
-        info = self._step_info()
-        info["reward_accel"] = float(parts["reward_accel"][0])
-        info["reward_action_rate"] = float(parts["reward_action_rate"][0])
-        if truncated[0]:
-            info["episode_metrics"] = {k: float(v[0]) for k, v in self.task.episode_metrics(self._index).items()}
-        return obs[0].copy(), float(reward[0]), False, bool(truncated[0]), info
-
-    def _step_info(self) -> dict[str, Any]:
-        return {"dt": self.task.dt, "oracle_slip_peak": self.task.slip_peak[0].copy()}
-
-    def render(self) -> np.ndarray | None:
-        if self.render_mode != "rgb_array":
-            return None
-        from envs.render_traction import render_frame
-
-        return render_frame(self.task, 0)
+    make_task = staticmethod(make_task)
 
 
-class TractionVectorEnv(_TractionOwner, VectorEnv):
+class TractionVectorEnv(TaskVectorEnv):
     """Native batched Traction-v0 (see `TractionEnv` for the task). Same-step autoreset."""
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 25, "autoreset_mode": AutoresetMode.SAME_STEP}
-
-    def __init__(self, num_envs: int = 1, render_mode: str | None = None, **kwargs: Any):
-        if not (isinstance(num_envs, int) and num_envs >= 1):
-            raise ValueError(f"num_envs={num_envs!r} is invalid: expected an integer >= 1")
-        self.num_envs = num_envs
-        n = self._build(num_envs, render_mode, kwargs)
-        self.single_action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
-        self.single_observation_space = observation_space(n)
-        self.action_space = batch_space(self.single_action_space, num_envs)
-        self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self._all = np.arange(num_envs)
-        self._seeded = False
-
-    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
-        if seed is not None:
-            seeds = np.asarray(seed if isinstance(seed, (list, tuple, np.ndarray)) else seed + self._all, dtype=np.int64)
-            if seeds.shape != (self.num_envs,):
-                raise ValueError(f"seed list has {seeds.size} entries for {self.num_envs} envs")
-            self.task.seed(self._all, seeds)
-            self._seeded = True
-        elif not self._seeded:
-            first = int(np.random.SeedSequence().generate_state(1, np.uint32)[0])  # OS entropy
-            self.task.seed(self._all, first + self._all)
-            self._seeded = True
-        self.task.reset(self._all)
-        return self.task.obs.copy(), self._step_info()
-
-    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        """Same-step autoreset, laid out like gymnasium's SyncVectorEnv in that mode: the
-        finished rows' last-step info (with `episode_metrics`) goes to `info["final_info"]`,
-        their observation to `info["final_obs"]`, and the top level holds their reset info."""
-        actions = _check_action(actions, (self.num_envs, self.task.n_axles))
-        obs, reward, truncated, parts = self.task.step(actions)
-        running = ~truncated
-        info = self._step_info()
-        done = np.flatnonzero(truncated)
-        if done.size:
-            final_obs = np.full(self.num_envs, None, dtype=object)
-            for i, row in zip(done, obs[done]):  # only on episode ends: object array by contract
-                final_obs[i] = row.copy()
-            metrics = self.task.episode_metrics(done)
-            full_metrics = {}
-            for key, value in metrics.items():
-                full_metrics[key] = np.full(self.num_envs, np.nan)
-                full_metrics[key][done] = value
-            final_info = _with_masks({**info, **parts}, truncated, skip_masks=True)
-            final_info["episode_metrics"], final_info["_episode_metrics"] = _with_masks(full_metrics, truncated), truncated
-            info["final_obs"], info["_final_obs"] = final_obs, truncated.copy()
-            info["final_info"], info["_final_info"] = final_info, truncated.copy()
-            self.task.reset(done)
-            obs = self.task.obs
-            info["oracle_slip_peak"] = self.task.slip_peak.copy()  # the new episodes' roads
-        info.update(_with_masks(parts, running))
-        terminated = np.zeros(self.num_envs, dtype=bool)
-        return obs.copy(), reward.astype(np.float64), terminated, truncated.copy(), info
-
-    def _step_info(self) -> dict[str, Any]:
-        return _with_masks({"dt": np.full(self.num_envs, self.task.dt), "oracle_slip_peak": self.task.slip_peak.copy()}, np.ones(self.num_envs, dtype=bool))
-
-    def trace_signals(self) -> dict[str, np.ndarray]:
-        """True physical signals of every sub-env now (for plots; not an observation)."""
-        return self.task.trace_signals()
-
-    def render(self) -> tuple[np.ndarray, ...] | None:
-        if self.render_mode != "rgb_array":
-            return None
-        from envs.render_traction import render_frame
-
-        return tuple(render_frame(self.task, i) for i in range(self.num_envs))
+    make_task = staticmethod(make_task)

@@ -167,3 +167,35 @@ def friction_coefficient(
             return b, db
         return mu + b, dmu + db
     return np.zeros_like(slip), np.zeros_like(slip)
+
+
+def magic_formula_vectors(mu_max: np.ndarray, lambda_p0: float, c: float = 1.65) -> np.ndarray:
+    """Parameter vectors (..., P) of Magic Formula surfaces (E = 0) with peaks μmax at λp0.
+
+    The batched form of `magic_formula_surface`: B depends only on λp0 and C, so only the
+    amplitude varies with μmax.
+    """
+    mu_max = np.asarray(mu_max, dtype=np.float64)
+    template = magic_formula_surface(1.0, lambda_p0, c).vector
+    vectors = np.broadcast_to(template, mu_max.shape + (N_SURFACE_PARAMS,)).copy()
+    vectors[..., MU_MAX] = mu_max
+    vectors[..., MF_D] = mu_max
+    return vectors
+
+
+def road_from_segments(segments: np.ndarray, mu_default: np.ndarray, lambda_p0: float) -> RoadBatch:
+    """A RoadBatch of Magic Formula surfaces from friction maps given as numbers.
+
+    segments: (N, K, 3) rows (x_start, x_end, μmax), later rows overriding earlier ones, empty
+    rows with x_start ≥ x_end; mu_default: (N,) μmax elsewhere.
+    """
+    segments = np.asarray(segments, dtype=np.float64)
+    road = RoadBatch(
+        base=magic_formula_vectors(mu_default, lambda_p0),
+        patch_start=segments[..., 0].copy(),
+        patch_end=segments[..., 1].copy(),
+        patch=magic_formula_vectors(segments[..., 2], lambda_p0),
+        magic=True,
+        burck=False,
+    )
+    return road

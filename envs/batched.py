@@ -1,0 +1,199 @@
+"""The single env and the native vector env around one batched task (DESIGN §1).
+
+Every environment is a *task*: batched numpy logic over N rows (physics state, scenario draws,
+sensors, reward, metrics). The single env is a batch of one; the vector env is a batch of N
+with same-step autoreset. Both classes here are thin: they validate actions, seed rows and lay
+out `info` the way Gymnasium does. A task provides
+
+    num_envs, config, vehicle, dt, single_action_space, single_observation_space
+    seed(index, seeds), reset(index)
+    step(actions) -> (obs, reward, terminated, truncated, reward_components)
+    step_info() -> {key: (N, ...) array}     # per-step info every controller may read
+    episode_metrics(index) -> {name: array}  # physical units, at episode end
+    trace_signals() -> {name: (N, ...) array} # true signals for plots
+    render_frame(i) -> (H, W, 3) uint8
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+
+def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """The action as a float array of `shape`; ValueError on a wrong shape, NaN or inf."""
+    array = np.asarray(action, dtype=np.float64)
+    if array.shape != shape:
+        try:
+            array = array.reshape(shape)
+        except ValueError:
+            raise ValueError(f"action has shape {np.shape(action)}, expected {shape}") from None
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"action contains NaN or inf: {array}")
+    return array
+
+
+def with_masks(values: dict[str, Any], mask: np.ndarray, skip_masks: bool = False) -> dict[str, Any]:
+    """Gymnasium's vector-info layout: every key k gets a boolean row mask "_k"."""
+    out: dict[str, Any] = {}
+    for key, value in values.items():
+        if key.startswith("_"):
+            if not skip_masks:
+                out[key] = value
+            continue
+        out[key], out["_" + key] = value, mask.copy()
+    return out
+
+
+def _row(value: np.ndarray) -> Any:
+    """Row 0 of a batched info value: a float for (N,) arrays, an array copy otherwise."""
+    return float(value[0]) if value.ndim == 1 else value[0].copy()
+
+
+class _TaskOwner:
+    """What the single and the vector env share: configuration, the batched task, car data."""
+
+    task: Any
+    make_task: Callable[[int, dict[str, Any]], Any]
+
+    def _build(self, num_envs: int, render_mode: str | None, kwargs: dict[str, Any]) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
+        self.task = type(self).make_task(num_envs, kwargs)
+        self.config = self.task.config
+        self.render_mode = render_mode
+
+    @property
+    def vehicle(self) -> Any:
+        """The car's public data (what its engineer knows): not privileged."""
+        return self.task.vehicle
+
+    @property
+    def dt(self) -> float:
+        """Control period [s]."""
+        return self.task.dt
+
+    @property
+    def primary_metric(self) -> tuple[str, float]:
+        """(episode metric, +1 if higher is better else −1): what a scoreboard ranks by."""
+        return self.task.primary_metric
+
+
+class TaskEnv(_TaskOwner, gym.Env):
+    """A batched task with one row as a Gymnasium env (subclasses set `make_task`)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        self._build(1, render_mode, kwargs)
+        self.action_space = self.task.single_action_space
+        self.observation_space = self.task.single_observation_space
+        self._index = np.zeros(1, dtype=np.int64)
+        self._needs_seed = True
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        if seed is not None or self._needs_seed:
+            first = seed if seed is not None else int(self.np_random.integers(2**62))
+            self.task.seed(self._index, np.array([first]))
+            self._needs_seed = False
+        self.task.reset(self._index)
+        return self.task.obs[0].copy(), self._step_info()
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
+        action = check_action(action, (1,) + self.action_space.shape)
+        obs, reward, terminated, truncated, parts = self.task.step(action)
+        info = self._step_info()
+        info.update({key: float(value[0]) for key, value in parts.items()})
+        if terminated[0] or truncated[0]:
+            info["episode_metrics"] = {k: float(v[0]) for k, v in self.task.episode_metrics(self._index).items()}
+        return obs[0].copy(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def _step_info(self) -> dict[str, Any]:
+        return {key: _row(value) for key, value in self.task.step_info().items()}
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        return self.task.render_frame(0)
+
+
+class TaskVectorEnv(_TaskOwner, VectorEnv):
+    """A batched task with N rows as a native Gymnasium vector env, same-step autoreset."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25, "autoreset_mode": AutoresetMode.SAME_STEP}
+
+    def __init__(self, num_envs: int = 1, render_mode: str | None = None, **kwargs: Any):
+        if not (isinstance(num_envs, int) and not isinstance(num_envs, bool) and num_envs >= 1):
+            raise ValueError(f"num_envs={num_envs!r} is invalid: expected an integer >= 1")
+        self.num_envs = num_envs
+        self._build(num_envs, render_mode, kwargs)
+        self.single_action_space = self.task.single_action_space
+        self.single_observation_space = self.task.single_observation_space
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self._all = np.arange(num_envs)
+        self._every = np.ones(num_envs, dtype=bool)
+        self._seeded = False
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        if seed is not None:
+            seeds = np.asarray(seed if isinstance(seed, (list, tuple, np.ndarray)) else seed + self._all, dtype=np.int64)
+            if seeds.shape != (self.num_envs,):
+                raise ValueError(f"seed list has {seeds.size} entries for {self.num_envs} envs")
+            self.task.seed(self._all, seeds)
+            self._seeded = True
+        elif not self._seeded:
+            first = int(np.random.SeedSequence().generate_state(1, np.uint32)[0])  # OS entropy
+            self.task.seed(self._all, first + self._all)
+            self._seeded = True
+        self.task.reset(self._all)
+        return self.task.obs.copy(), with_masks(self.task.step_info(), self._every)
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Same-step autoreset, laid out like gymnasium's SyncVectorEnv in that mode: the
+        finished rows' last-step info (with `episode_metrics`) goes to `info["final_info"]`,
+        their observation to `info["final_obs"]`, and the top level holds their reset info."""
+        actions = check_action(actions, (self.num_envs,) + self.single_action_space.shape)
+        obs, reward, terminated, truncated, parts = self.task.step(actions)
+        done = terminated | truncated
+        step_info = self.task.step_info()
+        info = with_masks(step_info, self._every)
+        finished = np.flatnonzero(done)
+        if finished.size:
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i, row in zip(finished, obs[finished]):  # only on episode ends: object array by contract
+                final_obs[i] = row.copy()
+            full_metrics = {}
+            for key, value in self.task.episode_metrics(finished).items():
+                full_metrics[key] = np.full(self.num_envs, np.nan)
+                full_metrics[key][finished] = value
+            final_info = with_masks({**step_info, **parts}, done)
+            final_info["episode_metrics"], final_info["_episode_metrics"] = with_masks(full_metrics, done), done.copy()
+            info["final_obs"], info["_final_obs"] = final_obs, done.copy()
+            info["final_info"], info["_final_info"] = final_info, done.copy()
+            self.task.reset(finished)
+            obs = self.task.obs
+            info.update(with_masks(self.task.step_info(), self._every))  # the new episodes' values
+        info.update(with_masks(parts, ~done))
+        return obs.copy(), reward.astype(np.float64), terminated.copy(), truncated.copy(), info
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals of every sub-env now (for plots; not an observation)."""
+        return self.task.trace_signals()
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        if self.render_mode != "rgb_array":
+            return None
+        return tuple(self.task.render_frame(i) for i in range(self.num_envs))
+
+
+def box(high: np.ndarray) -> spaces.Box:
+    """A symmetric float32 observation box ±high."""
+    high = np.asarray(high, dtype=np.float32)
+    return spaces.Box(-high, high, dtype=np.float32)

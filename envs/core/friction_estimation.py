@@ -1,0 +1,232 @@
+"""Driving force observer and road-friction estimation run (DESIGN §2.3, Fuse-thesis §3.1.3, §3.2).
+
+Driving force observer (DFO), per wheel, ω_c = 100 rad/s:
+
+    F̂ = ω_c/(s + ω_c) · (T − J ω̇)/r
+
+realised without differentiating the wheel speed ω: with g = J ω_c / r,
+
+    F̂ = q − g ω,   q̇ = ω_c (T/r + g ω − q)
+
+(substituting gives F̂ = ω_c/(s+ω_c)·T/r − g·s/(s+ω_c)·ω, the same transfer function). q is
+integrated exactly for inputs held over a sample. T is the motor torque measured by the drive
+(in-wheel motors measure their phase current; torque ∝ current).
+
+Friction estimate μ̂ = F̂ / N̂, with N̂ from the load-transfer equations (eqs. 4-4, 4-5) evaluated
+with the measured acceleration: F_all − F_DR = M a_x.
+
+Estimation run (the thesis' first pass over the track). The front axle tracks the sinusoidal
+slip reference λ* = K1 sin(2π K2 t) + K3 (eq. 3-7; K1, K2, K3 = 0.1, 1 Hz, 0.1) with the SRC
+(`envs.core.slip_control`), sweeping the λ-μ curve from 0 to 0.2 once per period, past the
+peak at λp0 = 0.16. μmax over the road is the peak μ̂ of each sweep, assigned to the stretch
+of road the front wheels covered during it: spatial resolution ΔX = V_ref/K2 (eq. 3-8).
+The speed follows V_ref (a ramp of 1 m/s² to 3 m/s, Tab. 4). [assumed] The thesis' scans do
+not say how the speed is held while the front axle sweeps its slip; here the rear axle does
+it: its torque is a PI speed loop on V_ref − V plus the feed-forward M a_ref + F_DR(V) − 2F̂_f,
+which cancels the front's swept force with the DFO's own estimate. μ̂ samples below
+`min_speed` are discarded (the slip ratio is ill-defined near standstill); the map extends
+the first trusted sweep backwards and the last one forwards.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from envs.core import longitudinal as lon
+from envs.core import rng
+from envs.core.presets import VehicleParams
+from envs.core.roads import RoadBatch
+from envs.core.slip_control import pi_torque, src_gains
+from envs.core.tires import wheel_speed_for_slip
+
+FRONT, REAR = 0, 1
+#: Start of the first segment [m]: the first estimate also covers the road behind the run.
+BEHIND_START = -1000.0
+
+
+@dataclass(frozen=True)
+class EstimationSettings:
+    """Parameters of the estimation run; defaults are the thesis' (Tab. 4, eq. 3-7)."""
+
+    amplitude: float = 0.1  # K1 of eq. 3-7
+    frequency: float = 1.0  # K2 [Hz]
+    offset: float = 0.1  # K3
+    cutoff: float = 100.0  # DFO ω_c [rad/s]
+    accel_ref: float = 1.0  # V_ref ramp [m/s²]
+    speed_hold: float = 3.0  # V_ref after the ramp [m/s]
+    speed_gain: float = 5.0  # rear speed loop, proportional [1/s]
+    speed_integral_gain: float = 5.0  # rear speed loop, integral [1/s²]
+    natural_frequency: float = 15.0  # front SRC double pole [rad/s]
+    min_speed: float = 1.0  # μ̂ samples below this speed are not trusted [m/s]
+    dt: float = 0.002  # control and physics step [s]
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.amplitude + self.offset < 0.9 or self.offset - self.amplitude < -0.9:
+            raise ValueError(f"slip excitation {self.offset} ± {self.amplitude} must stay within (-0.9, 0.9)")
+        for name in ("frequency", "cutoff", "accel_ref", "speed_hold", "natural_frequency", "dt"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"EstimationSettings.{name}={getattr(self, name)} must be positive")
+
+    @property
+    def resolution(self) -> float:
+        """ΔX = V_ref / K2 at the held speed (eq. 3-8) [m]."""
+        return self.speed_hold / self.frequency
+
+
+@dataclass(frozen=True)
+class EstimatedMap:
+    """Result of an estimation run, per environment.
+
+    segments: (N, S, 3) rows (x_start, x_end, μ̂max), one per slip sweep, contiguous along the
+    road in front-axle coordinates; mu_default: (N,) μ̂max beyond the last sweep; trusted:
+    (N, S) whether the sweep had samples above min_speed (untrusted sweeps copy a neighbour);
+    traces: per-sample arrays (T, N) of time, front_position, speed, slip_front, mu_estimate,
+    mu_true_peak (the true μmax under the front wheels, for plots and tests only).
+    """
+
+    segments: np.ndarray
+    mu_default: np.ndarray
+    trusted: np.ndarray
+    traces: dict[str, np.ndarray]
+
+
+def slip_excitation(time: np.ndarray | float, s: EstimationSettings) -> np.ndarray | float:
+    """λ*(t) = K1 sin(2π K2 t) + K3 (eq. 3-7)."""
+    return s.amplitude * np.sin(2.0 * np.pi * s.frequency * time) + s.offset
+
+
+def dfo_update(
+    q: np.ndarray, torque: np.ndarray, wheel_speed: np.ndarray, inertia: np.ndarray, radius: float, cutoff: float, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """One DFO sample: (F̂, new q) from measured torque T [N m] and wheel speed ω [rad/s]."""
+    gain = inertia * cutoff / radius
+    q = q + (1.0 - math.exp(-cutoff * dt)) * (torque / radius + gain * wheel_speed - q)
+    return q - gain * wheel_speed, q
+
+
+def estimated_normal_loads(accel: np.ndarray, speed: np.ndarray, v: lon.VehicleArrays) -> np.ndarray:
+    """N̂ per wheel (N, 2) from the load-transfer equations with F_all − F_DR = M a_x (eqs. 4-4, 4-5)."""
+    resistance = lon.driving_resistance(speed, v)
+    return lon.normal_loads(v.mass * accel + resistance, speed, resistance, v)
+
+
+def run_duration(x_end: float, s: EstimationSettings) -> float:
+    """Time the reference profile needs to bring the front axle to x_end, plus two sweeps [s]."""
+    ramp_time = s.speed_hold / s.accel_ref
+    ramp_distance = 0.5 * s.accel_ref * ramp_time**2
+    cruise = max(x_end - ramp_distance, 0.0) / s.speed_hold
+    return (ramp_time if x_end > ramp_distance else math.sqrt(2.0 * x_end / s.accel_ref)) + cruise + 2.0 / s.frequency
+
+
+def estimate_friction_map(
+    road: RoadBatch,
+    vehicle: VehicleParams,
+    x_end: float,
+    settings: EstimationSettings = EstimationSettings(),
+    speed_noise_std: float = 0.0,
+    accel_noise_std: float = 0.0,
+    streams: np.ndarray | None = None,
+    record: bool = False,
+) -> tuple[EstimatedMap, np.ndarray | None]:
+    """Drive every row of `road` from standstill at X = 0 until the front axle has passed
+    x_end, sweeping the front slip, and return the estimated μmax map (and the advanced
+    random streams when sensor noise is drawn).
+
+    The car is `vehicle` with all four motors in use (the estimation pass needs the rear axle
+    to hold the speed while the front one sweeps), whatever the maneuver's drive layout.
+    """
+    s = settings
+    car = vehicle.with_drive("4wd")
+    v = lon.VehicleArrays.from_params(car)
+    n = road.base.shape[0]
+    noisy = speed_noise_std > 0 or accel_noise_std > 0
+    if noisy and streams is None:
+        raise ValueError("sensor noise needs the rows' random streams")
+    front = np.array([FRONT])
+    kp, ki = src_gains(car, front, s.offset, s.natural_frequency, 1.0, driven_wheels=4)
+    torque_max = v.torque_max
+    n_steps = int(math.ceil(run_duration(x_end, s) / s.dt))
+    n_sweeps = int((n_steps - 1) * s.dt * s.frequency) + 1  # sweeps the run enters
+
+    state = lon.LongitudinalState.zeros(n)
+    q = np.zeros(n)
+    src_integral = np.zeros(n)
+    speed_integral = np.zeros(n)
+    accel_measured = np.zeros(n)
+    speed_measured = np.zeros(n)
+    wheel_measured = np.zeros((n, 2))
+    force_front = np.zeros(n)  # F̂ per front wheel
+    peak = np.full((n, n_sweeps), -np.inf)
+    sweep_start = np.full((n, n_sweeps), np.nan)
+    traces: dict[str, list[np.ndarray]] = {}
+    for k in range(n_steps):  # loop over time, not environments
+        t = k * s.dt
+        v_ref = min(s.accel_ref * t, s.speed_hold)
+        a_ref = s.accel_ref if s.accel_ref * t < s.speed_hold else 0.0
+        sweep = int(t * s.frequency)
+        front_position = state.position + v.axle_offset[FRONT]
+        sweep_start[:, sweep] = np.where(np.isnan(sweep_start[:, sweep]), front_position, sweep_start[:, sweep])
+
+        slip_ref = slip_excitation(t, s)
+        error = wheel_speed_for_slip(speed_measured, slip_ref) - wheel_measured[:, FRONT]
+        torque_front, src_integral = pi_torque(error, src_integral, kp[0], ki[0], s.dt, torque_max[FRONT])
+        speed_error = v_ref - speed_measured
+        speed_integral = speed_integral + v.mass * s.speed_integral_gain * speed_error * s.dt
+        rear_force = (
+            v.mass * (a_ref + s.speed_gain * speed_error)
+            + speed_integral
+            + lon.driving_resistance(speed_measured, v)
+            - lon.WHEELS_PER_AXLE * force_front
+        )
+        torque_rear = np.clip(rear_force * v.radius / lon.WHEELS_PER_AXLE, -torque_max[REAR], torque_max[REAR])
+        command = np.stack([torque_front, torque_rear], axis=1)
+        record_step = lon.step(v, state, command, road, s.dt, 1)
+
+        speed_measured = state.speed
+        wheel_measured = v.radius * state.wheel_speed
+        accel_measured = record_step.mean_accel
+        if noisy:
+            streams, z = rng.normal(streams, 4)
+            speed_measured = speed_measured + speed_noise_std * z[:, 0]
+            wheel_measured = wheel_measured + speed_noise_std * z[:, 1:3]
+            accel_measured = accel_measured + accel_noise_std * z[:, 3]
+        force_front, q = dfo_update(
+            q, state.motor_torque[:, FRONT], wheel_measured[:, FRONT] * v.inv_radius, v.inertia[FRONT], v.radius, s.cutoff, s.dt
+        )
+        load_front = estimated_normal_loads(accel_measured, speed_measured, v)[:, FRONT]
+        mu_estimate = force_front / np.maximum(load_front, 1.0)
+        trusted = speed_measured >= s.min_speed
+        peak[:, sweep] = np.where(trusted, np.maximum(peak[:, sweep], mu_estimate), peak[:, sweep])
+        if record:
+            for key, value in (
+                ("time", np.full(n, t + s.dt)),
+                ("front_position", state.position + v.axle_offset[FRONT]),
+                ("speed", state.speed.copy()),
+                ("slip_front", record_step.slip[:, FRONT]),
+                ("mu_estimate", mu_estimate),
+                ("mu_true_peak", record_step.mu_max[:, FRONT]),
+            ):
+                traces.setdefault(key, []).append(value)
+    sweep_end = np.concatenate([sweep_start[:, 1:], (state.position + v.axle_offset[FRONT])[:, None]], axis=1)
+    estimated = _segments(sweep_start, sweep_end, peak)
+    return EstimatedMap(*estimated, {k: np.stack(val) for k, val in traces.items()}), streams
+
+
+def _segments(start: np.ndarray, end: np.ndarray, peak: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Contiguous segments from the sweeps; untrusted sweeps take the nearest trusted value."""
+    trusted = np.isfinite(peak)
+    n, n_sweeps = peak.shape
+    columns = np.arange(n_sweeps)
+    # Index of the last trusted sweep at or before each sweep; before the first one, the first.
+    last = np.maximum.accumulate(np.where(trusted, columns, -1), axis=1)
+    first = np.argmax(trusted, axis=1)
+    source = np.where(last >= 0, last, first[:, None])
+    rows = np.arange(n)[:, None]
+    mu = np.where(trusted.any(axis=1, keepdims=True), peak[rows, source], np.nan)
+    start = start.copy()
+    start[:, 0] = BEHIND_START  # the first estimate also holds behind the run's start
+    segments = np.stack([start, end, mu], axis=2)
+    return segments, mu[:, -1], trusted
