@@ -19,8 +19,8 @@ from typing import Any
 
 import envs  # noqa: F401  (registers the environments)
 from agents.cli import CliError, StoreDict, check_env_kwargs
-from agents.scoreboard import ControllerFactory, markdown, run_scoreboard, write_scoreboard
-from baselines import baseline_names, make_baseline
+from agents.scoreboard import ControllerSpec, baseline_spec, markdown, run_scoreboard, write_scoreboard
+from baselines import baseline_names
 
 DEFAULT_ENV = "chassis/Traction-v0"
 
@@ -28,7 +28,9 @@ DEFAULT_ENV = "chassis/Traction-v0"
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default=DEFAULT_ENV, help="environment id (default: %(default)s)")
-    parser.add_argument("--controllers", default="all", help="comma-separated baseline names, 'all' (default) or 'none'")
+    parser.add_argument(
+        "--controllers", default="all", help="comma-separated baseline names, 'all' (default: the env's listed baselines) or 'none'"
+    )
     parser.add_argument("--agent", action="append", default=[], metavar="NAME=PATH", help="a trained agent: run folder or model .zip (repeatable)")
     parser.add_argument("--episodes", type=int, default=32, help="episodes per controller (default: %(default)s)")
     parser.add_argument("--seed", type=int, default=1000, help="seed of episode 0; episode k uses seed+k (default: %(default)s)")
@@ -40,22 +42,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def controller_factories(env_id: str, names: str, agents: list[str], device: str) -> list[tuple[str, ControllerFactory]]:
-    """Resolve --controllers and --agent into factories; CliError on anything unknown or missing."""
+def controller_factories(env_id: str, names: str, agents: list[str], device: str) -> list[ControllerSpec]:
+    """Resolve --controllers and --agent into scoreboard entries; CliError on anything unknown or missing."""
     from agents.sb3 import load_agent
 
     available = baseline_names(env_id)
     if names == "all":
-        chosen = available
+        chosen = baseline_names(env_id, listed_only=True)
     elif names == "none":
         chosen = []
     else:
         chosen = [n.strip() for n in names.split(",") if n.strip()]
-    factories: list[tuple[str, ControllerFactory]] = []
+    factories: list[ControllerSpec] = []
     for name in chosen:
         if name not in available:
             raise CliError(f"unknown controller {name!r} for {env_id}; available: {', '.join(available) or 'none'}")
-        factories.append((name, lambda venv, n=name: make_baseline(env_id, n, venv)))
+        factories.append(baseline_spec(env_id, name))
     for spec in agents:
         label, sep, path = spec.partition("=")
         if not sep or not label or not path:
@@ -64,8 +66,8 @@ def controller_factories(env_id: str, names: str, agents: list[str], device: str
             agent = load_agent(label, path, device=device)
         except (FileNotFoundError, ValueError) as err:
             raise CliError(f"agent {label!r}: {err}") from None
-        factories.append((label, lambda venv, a=agent: a))
-    names_seen = [n for n, _ in factories]
+        factories.append(ControllerSpec(label, lambda venv, a=agent: a))
+    names_seen = [spec.name for spec in factories]
     if len(set(names_seen)) != len(names_seen):
         raise CliError(f"controller names must be unique, got {names_seen}")
     if not factories:

@@ -201,14 +201,14 @@ def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: boo
 
 
 def score(run: dict[str, Any], episodes: int, seed: int, device: str) -> None:
-    from agents.scoreboard import markdown, run_scoreboard, write_scoreboard
+    from agents.scoreboard import ControllerSpec, baseline_spec, markdown, run_scoreboard, write_scoreboard
     from agents.sb3 import load_agent
-    from baselines import baseline_names, make_baseline
+    from baselines import baseline_names
 
     run_dir = Path(run["run_dir"])
     agent = load_agent(run["algo"], run_dir, device=device)
-    factories = [(name, lambda venv, n=name: make_baseline(run["env"], n, venv)) for name in baseline_names(run["env"])]
-    factories.append((run["algo"], lambda venv: agent))
+    factories = [baseline_spec(run["env"], name) for name in baseline_names(run["env"], listed_only=True)]
+    factories.append(ControllerSpec(run["algo"], lambda venv: agent))
     board = run_scoreboard(run["env"], factories, episodes, seed, run["env_kwargs"], record=True)
     write_scoreboard(board, run_dir / "scoreboard")
     print(markdown(board))

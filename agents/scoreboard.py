@@ -13,7 +13,7 @@ import math
 import os
 import shutil
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
@@ -22,9 +22,25 @@ import numpy as np
 
 import envs  # noqa: F401  (registers the environments)
 from agents.evaluation import RolloutResult, rollout
+from baselines import baseline_env_overrides, make_baseline
 from baselines.base import Controller
 
 ControllerFactory = Callable[[Any], Controller]
+
+
+@dataclass
+class ControllerSpec:
+    """A controller to score: its factory and the env keywords it runs with (a two-phase
+    baseline's prior map, say); same seeds, so the same episodes, for every controller."""
+
+    name: str
+    factory: ControllerFactory
+    env_overrides: dict[str, Any] = field(default_factory=dict)
+
+
+def baseline_spec(env_id: str, name: str) -> ControllerSpec:
+    """The scoreboard entry of baseline `name` (with the env keywords it needs)."""
+    return ControllerSpec(name, lambda venv: make_baseline(env_id, name, venv), baseline_env_overrides(env_id, name))
 
 
 @dataclass
@@ -32,6 +48,7 @@ class Score:
     controller: str
     privileged: bool
     result: RolloutResult
+    env_overrides: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass
@@ -42,6 +59,7 @@ class Scoreboard:
     episodes: int
     metric_names: list[str]
     scores: list[Score]
+    primary_metric: tuple[str, float] = ("", 1.0)  # (metric, +1 higher is better / −1 lower)
 
 
 def make_eval_env(env_id: str, episodes: int, env_kwargs: dict[str, Any]) -> Any:
@@ -50,23 +68,32 @@ def make_eval_env(env_id: str, episodes: int, env_kwargs: dict[str, Any]) -> Any
 
 def run_scoreboard(
     env_id: str,
-    controllers: list[tuple[str, ControllerFactory]],
+    controllers: list[ControllerSpec],
     episodes: int,
     seed: int,
     env_kwargs: dict[str, Any],
     record: bool = True,
 ) -> Scoreboard:
     """Evaluate each controller on `episodes` episodes seeded seed … seed + episodes − 1."""
-    vec_env = make_eval_env(env_id, episodes, env_kwargs)
+    envs_by_overrides: dict[str, Any] = {}
     scores = []
-    for name, factory in controllers:
-        controller = factory(vec_env)
-        result = rollout(vec_env, controller, seed, record=record)
-        scores.append(Score(name, bool(getattr(controller, "privileged", False)), result))
+    try:
+        for spec in controllers:
+            key = repr(sorted(spec.env_overrides.items()))
+            if key not in envs_by_overrides:
+                envs_by_overrides[key] = make_eval_env(env_id, episodes, {**env_kwargs, **spec.env_overrides})
+            vec_env = envs_by_overrides[key]
+            controller = spec.factory(vec_env)
+            result = rollout(vec_env, controller, seed, record=record)
+            scores.append(Score(spec.name, bool(getattr(controller, "privileged", False)), result, dict(spec.env_overrides)))
+        reference = make_eval_env(env_id, 1, env_kwargs) if not envs_by_overrides else next(iter(envs_by_overrides.values()))
+        scenario = reference.unwrapped.config.get("scenario", "")
+        primary = reference.unwrapped.primary_metric
+    finally:
+        for vec_env in envs_by_overrides.values():
+            vec_env.close()
     metric_names = list(scores[0].result.metrics) if scores else []
-    scenario = vec_env.unwrapped.config.get("scenario", "")
-    vec_env.close()
-    return Scoreboard(env_id, scenario, seed, episodes, metric_names, scores)
+    return Scoreboard(env_id, scenario, seed, episodes, metric_names, scores, primary)
 
 
 def _fmt(values: np.ndarray) -> str:
@@ -89,6 +116,8 @@ def markdown(board: Scoreboard) -> str:
     ]
     for score in board.scores:
         label = f"{score.controller} (privileged oracle)" if score.privileged else score.controller
+        if score.env_overrides:
+            label += " [" + ", ".join(f"{k}={v!r}" for k, v in score.env_overrides.items()) + "]"
         cells = [_fmt(score.result.metrics[m]) for m in own] + [_fmt(score.result.returns)]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     if board.scores and oracle:
@@ -103,19 +132,20 @@ def markdown(board: Scoreboard) -> str:
 
 
 def paired_comparison(board: Scoreboard) -> list[str]:
-    """Per-episode differences of the first metric against the best non-privileged controller.
+    """Per-episode differences of the env's primary metric against the best non-privileged
+    controller (best in the metric's sense: higher or lower).
 
     All controllers ran on the same episodes, so the paired difference removes the
     between-episode spread (surface, start speed) that dominates the ± of the table above.
     """
     if len(board.scores) < 2 or not board.metric_names:
         return []
-    metric = board.metric_names[0]
+    metric, sense = board.primary_metric if board.primary_metric[0] in board.metric_names else (board.metric_names[0], 1.0)
     open_scores = [s for s in board.scores if not s.privileged] or board.scores
-    reference = max(open_scores, key=lambda s: np.nanmean(s.result.metrics[metric]))
+    reference = max(open_scores, key=lambda s: sense * np.nanmean(s.result.metrics[metric]))
     base = reference.result.metrics[metric]
     lines = [
-        f"Paired {metric} difference to `{reference.controller}` (same episodes; 95 % interval of the mean, episodes better / worse):",
+        f"Paired {metric} difference to `{reference.controller}` ({'higher' if sense > 0 else 'lower'} is better; same episodes; 95 % interval of the mean, episodes better / worse):",
         "",
         "| controller | mean difference | 95 % interval | better | worse |",
         "|---|---|---|---|---|",
@@ -127,7 +157,7 @@ def paired_comparison(board: Scoreboard) -> list[str]:
         diff = diff[np.isfinite(diff)]
         half = 1.96 * diff.std(ddof=1) / np.sqrt(diff.size) if diff.size > 1 else float("nan")
         lines.append(
-            f"| {score.controller} | {diff.mean():+.4f} | [{diff.mean() - half:+.4f}, {diff.mean() + half:+.4f}] | {int((diff > 1e-9).sum())} | {int((diff < -1e-9).sum())} |"
+            f"| {score.controller} | {diff.mean():+.4f} | [{diff.mean() - half:+.4f}, {diff.mean() + half:+.4f}] | {int((sense * diff > 1e-9).sum())} | {int((sense * diff < -1e-9).sum())} |"
         )
     return lines
 

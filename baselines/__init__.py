@@ -2,28 +2,48 @@
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any
 
+from baselines.bang_bang import BangBang, BangBangEstimated, BangBangTrueMap, BangBangUniform
 from baselines.base import Controller
 from baselines.slip_control import FullThrottle, SlipRatioControl, SlipRatioControlOracle
 
-#: Baselines per env id: name → factory(vector_env) -> Controller.
-BASELINES: dict[str, dict[str, Callable[[Any], Controller]]] = {
+#: Baselines per env id: name → class built as cls(vector_env). A class may set
+#: `env_overrides` (env keywords it needs, e.g. the prior map of a two-phase method: the
+#: scoreboard then runs it on its own env with the same seeds) and `listed = False` (left out
+#: of "all").
+BASELINES: dict[str, dict[str, type]] = {
     "chassis/Traction-v0": {
         "full_throttle": FullThrottle,
         "src": SlipRatioControl,
         "src_oracle": SlipRatioControlOracle,
     },
+    "chassis/MinimumTime-v0": {
+        "bang_bang_estimated": BangBangEstimated,
+        "bang_bang_uniform": BangBangUniform,
+        "bang_bang_true_map": BangBangTrueMap,
+        "bang_bang": BangBang,
+    },
 }
 
 
-def baseline_names(env_id: str) -> list[str]:
-    return list(BASELINES.get(env_id, {}))
+def baseline_names(env_id: str, listed_only: bool = False) -> list[str]:
+    table = BASELINES.get(env_id, {})
+    return [name for name, cls in table.items() if getattr(cls, "listed", True) or not listed_only]
+
+
+def _baseline_class(env_id: str, name: str) -> type:
+    table = BASELINES.get(env_id, {})
+    if name not in table:
+        raise ValueError(f"unknown controller {name!r} for {env_id}; choose from {sorted(table)}")
+    return table[name]
 
 
 def make_baseline(env_id: str, name: str, vector_env: Any) -> Controller:
     """Build baseline `name` for `env_id`; ValueError naming the choices if unknown."""
-    table = BASELINES.get(env_id, {})
-    if name not in table:
-        raise ValueError(f"unknown controller {name!r} for {env_id}; choose from {sorted(table)}")
-    return table[name](vector_env)
+    return _baseline_class(env_id, name)(vector_env)
+
+
+def baseline_env_overrides(env_id: str, name: str) -> dict[str, Any]:
+    """Env keywords baseline `name` runs with (empty for most)."""
+    return dict(getattr(_baseline_class(env_id, name), "env_overrides", {}))

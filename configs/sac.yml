@@ -26,3 +26,21 @@ chassis/Traction-v0:
   learning_rate: !!float 3e-4
   ent_coef: auto
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+chassis/MinimumTime-v0:
+  # Same gradient-step economy as Traction (4 gradient steps per 64 env steps); γ = 0.999
+  # because the maneuver's terminal penalty comes 1,000–3,000 steps after the start.
+  n_envs: 64
+  n_timesteps: !!float 1e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 1000000
+  learning_starts: 20000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.999
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[64, 64])"

@@ -19,13 +19,17 @@ Estimation run (the thesis' first pass over the track). The front axle tracks th
 slip reference λ* = K1 sin(2π K2 t) + K3 (eq. 3-7; K1, K2, K3 = 0.1, 1 Hz, 0.1) with the SRC
 (`envs.core.slip_control`), sweeping the λ-μ curve from 0 to 0.2 once per period, past the
 peak at λp0 = 0.16. μmax over the road is the peak μ̂ of each sweep, assigned to the stretch
-of road the front wheels covered during it: spatial resolution ΔX = V_ref/K2 (eq. 3-8).
+of road around the front wheels' position when that peak was measured (segment boundaries
+half-way between consecutive sweeps' peak positions): spatial resolution ΔX = V_ref/K2
+(eq. 3-8). Placing the boundaries at the measured peaks rather than at the sweeps' start
+matters: on Tab. 6 it moves the bang-bang arrival from 4.04 to 2.99 m/s.
 The speed follows V_ref (a ramp of 1 m/s² to 3 m/s, Tab. 4). [assumed] The thesis' scans do
 not say how the speed is held while the front axle sweeps its slip; here the rear axle does
 it: its torque is a PI speed loop on V_ref − V plus the feed-forward M a_ref + F_DR(V) − 2F̂_f,
 which cancels the front's swept force with the DFO's own estimate. μ̂ samples below
-`min_speed` are discarded (the slip ratio is ill-defined near standstill); the map extends
-the first trusted sweep backwards and the last one forwards.
+`min_speed` are not trusted (the slip ratio is ill-defined near standstill): a sweep with any
+such sample gives no estimate, and the map extends the first trusted sweep backwards and the
+last one forwards.
 """
 
 from __future__ import annotations
@@ -81,8 +85,9 @@ class EstimatedMap:
     """Result of an estimation run, per environment.
 
     segments: (N, S, 3) rows (x_start, x_end, μ̂max), one per slip sweep, contiguous along the
-    road in front-axle coordinates; mu_default: (N,) μ̂max beyond the last sweep; trusted:
-    (N, S) whether the sweep had samples above min_speed (untrusted sweeps copy a neighbour);
+    road (road coordinates: where the front wheels were); mu_default: (N,) μ̂max beyond the last sweep; trusted:
+    (N, S) whether every sample of the sweep was above min_speed (untrusted sweeps copy the
+    previous trusted one, or the first one before it);
     traces: per-sample arrays (T, N) of time, front_position, speed, slip_front, mu_estimate,
     mu_true_peak (the true μmax under the front wheels, for plots and tests only).
     """
@@ -160,15 +165,14 @@ def estimate_friction_map(
     wheel_measured = np.zeros((n, 2))
     force_front = np.zeros(n)  # F̂ per front wheel
     peak = np.full((n, n_sweeps), -np.inf)
-    sweep_start = np.full((n, n_sweeps), np.nan)
+    peak_position = np.zeros((n, n_sweeps))  # front-axle position where the sweep peaked
+    slow = np.zeros((n, n_sweeps), dtype=bool)  # a sweep with any sample below min_speed
     traces: dict[str, list[np.ndarray]] = {}
     for k in range(n_steps):  # loop over time, not environments
         t = k * s.dt
         v_ref = min(s.accel_ref * t, s.speed_hold)
         a_ref = s.accel_ref if s.accel_ref * t < s.speed_hold else 0.0
         sweep = int(t * s.frequency)
-        front_position = state.position + v.axle_offset[FRONT]
-        sweep_start[:, sweep] = np.where(np.isnan(sweep_start[:, sweep]), front_position, sweep_start[:, sweep])
 
         slip_ref = slip_excitation(t, s)
         error = wheel_speed_for_slip(speed_measured, slip_ref) - wheel_measured[:, FRONT]
@@ -198,8 +202,10 @@ def estimate_friction_map(
         )
         load_front = estimated_normal_loads(accel_measured, speed_measured, v)[:, FRONT]
         mu_estimate = force_front / np.maximum(load_front, 1.0)
-        trusted = speed_measured >= s.min_speed
-        peak[:, sweep] = np.where(trusted, np.maximum(peak[:, sweep], mu_estimate), peak[:, sweep])
+        higher = mu_estimate > peak[:, sweep]
+        peak[:, sweep] = np.where(higher, mu_estimate, peak[:, sweep])
+        peak_position[:, sweep] = np.where(higher, state.position + v.axle_offset[FRONT], peak_position[:, sweep])
+        slow[:, sweep] |= speed_measured < s.min_speed
         if record:
             for key, value in (
                 ("time", np.full(n, t + s.dt)),
@@ -210,23 +216,24 @@ def estimate_friction_map(
                 ("mu_true_peak", record_step.mu_max[:, FRONT]),
             ):
                 traces.setdefault(key, []).append(value)
-    sweep_end = np.concatenate([sweep_start[:, 1:], (state.position + v.axle_offset[FRONT])[:, None]], axis=1)
-    estimated = _segments(sweep_start, sweep_end, peak)
+    run_end = state.position + v.axle_offset[FRONT]
+    estimated = _segments(peak_position, run_end, np.where(slow, -np.inf, peak))
     return EstimatedMap(*estimated, {k: np.stack(val) for k, val in traces.items()}), streams
 
 
-def _segments(start: np.ndarray, end: np.ndarray, peak: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Contiguous segments from the sweeps; untrusted sweeps take the nearest trusted value."""
+def _segments(peak_position: np.ndarray, run_end: np.ndarray, peak: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Contiguous segments, one per sweep, with boundaries half-way between the positions where
+    consecutive sweeps measured their peaks; untrusted sweeps take the previous trusted value
+    (the first trusted one before it)."""
     trusted = np.isfinite(peak)
     n, n_sweeps = peak.shape
     columns = np.arange(n_sweeps)
-    # Index of the last trusted sweep at or before each sweep; before the first one, the first.
     last = np.maximum.accumulate(np.where(trusted, columns, -1), axis=1)
     first = np.argmax(trusted, axis=1)
     source = np.where(last >= 0, last, first[:, None])
     rows = np.arange(n)[:, None]
     mu = np.where(trusted.any(axis=1, keepdims=True), peak[rows, source], np.nan)
-    start = start.copy()
-    start[:, 0] = BEHIND_START  # the first estimate also holds behind the run's start
-    segments = np.stack([start, end, mu], axis=2)
-    return segments, mu[:, -1], trusted
+    middle = 0.5 * (peak_position[:, :-1] + peak_position[:, 1:])
+    start = np.concatenate([np.full((n, 1), BEHIND_START), middle], axis=1)
+    end = np.concatenate([middle, run_end[:, None]], axis=1)
+    return np.stack([start, end, mu], axis=2), mu[:, -1], trusted

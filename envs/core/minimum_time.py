@@ -37,9 +37,11 @@ class BangBangPlan:
     feasible: np.ndarray  # False where the start already lies above the braking-limit curve
 
 
-def _grid(x_initial: np.ndarray, x_final: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (N, G) from x_initial to x_final with G shared points, and each row's ΔX."""
-    n_points = int(np.ceil(np.max(x_final - x_initial) / step)) + 1
+def _grid(x_initial: np.ndarray, x_final: np.ndarray, step: float, n_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (N, G) from x_initial to x_final with G shared points, and each row's ΔX
+    (G from the longest row at `step` unless given)."""
+    if n_points is None:
+        n_points = int(np.ceil(np.max(x_final - x_initial) / step)) + 1
     fraction = np.linspace(0.0, 1.0, n_points)
     positions = x_initial[:, None] + (x_final - x_initial)[:, None] * fraction
     return positions, (x_final - x_initial) / (n_points - 1)
@@ -86,6 +88,17 @@ def friction_on_grid(road: RoadBatch, positions: np.ndarray) -> np.ndarray:
     return surface_at(road, positions)[..., MU_MAX]
 
 
+def braking_limit_curve(
+    road: RoadBatch, vehicle: VehicleParams, x_initial: np.ndarray, x_final: np.ndarray, v_final: np.ndarray, n_points: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """V_lim(X) on the map `road`: the highest speed at X from which full braking still reaches
+    (x_final, v_final) (integrated backwards). Returns positions and V_lim, both (N, n_points)."""
+    v = VehicleArrays.from_params(vehicle)
+    positions, dx = _grid(x_initial, x_final, 0.0, n_points)
+    mu = friction_on_grid(road, positions)
+    return positions, _integrate(positions, dx, mu, v_final, v, braking=True, backward=True)[0]
+
+
 def bang_bang_plan(
     road: RoadBatch,
     vehicle: VehicleParams,
@@ -94,10 +107,14 @@ def bang_bang_plan(
     x_final: np.ndarray,
     v_final: np.ndarray,
     step: float = 0.005,
+    n_points: int | None = None,
 ) -> BangBangPlan:
-    """Optimal bang-bang maneuver on `road` (the map the planner believes), batched."""
+    """Optimal bang-bang maneuver on `road` (the map the planner believes), batched.
+
+    The grid has `n_points` per row (default: the longest row at `step`); fixing it makes
+    each row's result independent of the other rows in the batch."""
     v = VehicleArrays.from_params(vehicle)
-    positions, dx = _grid(x_initial, x_final, step)
+    positions, dx = _grid(x_initial, x_final, step, n_points)
     mu = friction_on_grid(road, positions)
     v_traction, t_traction = _integrate(positions, dx, mu, v_initial, v, braking=False, backward=False)
     v_limit, t_to_go = _integrate(positions, dx, mu, v_final, v, braking=True, backward=True)

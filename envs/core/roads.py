@@ -199,3 +199,16 @@ def road_from_segments(segments: np.ndarray, mu_default: np.ndarray, lambda_p0: 
         burck=False,
     )
     return road
+
+
+def map_mu_max(segments: np.ndarray, mu_default: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """μmax of friction maps given as numbers at positions (N, W): the last segment of
+    `segments` (N, K, 3) containing a position wins, `mu_default` (N,) elsewhere.
+
+    The cheap form of `surface_at(road_from_segments(...), positions)[..., MU_MAX]` for previews.
+    """
+    start, end, mu = segments[:, None, :, 0], segments[:, None, :, 1], segments[:, None, :, 2]
+    inside = (positions[..., None] >= start) & (positions[..., None] < end)
+    last = inside.shape[-1] - 1 - np.argmax(inside[..., ::-1], axis=-1)
+    found = np.take_along_axis(mu, last[..., None], axis=-1)[..., 0]
+    return np.where(inside.any(axis=-1), found, mu_default[:, None])

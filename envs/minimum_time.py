@@ -1,0 +1,624 @@
+"""chassis/MinimumTime-v0: from (X0, V0) to (Xf, Vf) in minimum time on a friction map."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.config import choice, number, number_or_range, optional, resolve_config
+from envs.core import longitudinal as lon
+from envs.core import rng
+from envs.core.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
+from envs.core.minimum_time import bang_bang_plan, braking_limit_curve
+from envs.core.presets import VehicleParams, vehicle_from_config
+from envs.core.roads import map_mu_max, road_from_segments
+from envs.core.tires import slip_ratio
+
+GRAVITY = lon.GRAVITY
+SPEED_SCALE = 20.0  # [m/s]
+DISTANCE_SCALE = 40.0  # [m]
+#: Distances ahead of the CG at which the prior friction map is previewed [m].
+PREVIEW_DISTANCES = tuple(float(d) for d in range(0, 22, 2))
+#: Grid step of the oracle's bang-bang integration on the longest track [m] (0.02 % of the
+#: Tab. 6/7 times).
+ORACLE_STEP = 0.01
+#: Uniform draws per episode (always the same count, so streams stay aligned).
+EPISODE_DRAWS = 9
+#: Episodes generated ahead per row and batch: the estimation runs and oracles of many episodes
+#: are computed in one batched call (a run costs ~6,000 steps whatever the batch size).
+POOL_SIZE = 16
+#: Speed drop after the peak that marks a switch to braking [m/s].
+SWITCH_DROP = 0.1
+#: Estimation runs extend this far past the finish line [m].
+ESTIMATION_MARGIN = 1.0
+#: Estimated maps of fixed noise-free roads, per process (vehicle, λp0, settings, road) → map.
+_ESTIMATES: dict[tuple, tuple[np.ndarray, float]] = {}
+METRICS = (
+    "t_final",
+    "v_final",
+    "v_final_error",
+    "success",
+    "t_switch",
+    "distance_short",
+    "oracle_t_final",
+    "oracle_t_switch",
+    "limit_ratio",
+)
+
+
+def default_config() -> dict[str, Any]:
+    """Every keyword of MinimumTime-v0 with its default (the `default` scenario)."""
+    return {
+        "scenario": "default",
+        "vehicle": "fpev2_kanon",
+        "vehicle_params": None,
+        "drive": None,
+        "x_final": (15.0, 40.0),
+        "v_initial": (1.0, 5.0),
+        "v_final": (1.0, 4.0),
+        "mu_default": (0.3, 0.5),
+        "friction_map": None,
+        "patch_probability": 0.7,
+        "patch_mu": (0.15, 0.3),
+        "patch_start": (5.0, 30.0),
+        "patch_length": (3.0, 10.0),
+        "lambda_p0": None,
+        "prior_map": "estimated",
+        "prior_mu": 0.5,
+        "policy_frequency": 500,
+        "simulation_frequency": 500,
+        "time_limit_factor": 2.0,
+        "stop_speed": 0.05,
+        "speed_weight": 1.0,
+        "distance_weight": 1.0,
+        "success_tolerance": 0.3,
+        "speed_noise_std": 0.0,
+        "accel_noise_std": 0.0,
+    }
+
+
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "default": {},
+    # Fuse-thesis Tab. 7: 12 m, μmax 0.27 everywhere, 3 m/s in and out.
+    "tab7": {"x_final": 12.0, "v_initial": 3.0, "v_final": 3.0, "mu_default": 0.27, "patch_probability": 0.0},
+    # Fuse-thesis Tab. 6: 30 m, μmax 0.2 on 20–25 m, 0.5 elsewhere, 3 m/s in and out.
+    "tab6": {"x_final": 30.0, "v_initial": 3.0, "v_final": 3.0, "mu_default": 0.5, "friction_map": ((20.0, 25.0, 0.2),)},
+}
+
+
+def _mu_map(key: str, value: Any) -> Any:
+    if value is None:
+        return None
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"{key}={value!r} is invalid: expected a list of (x_start, x_end, mu_max)")
+    entries = []
+    for entry in value:
+        ok = isinstance(entry, (list, tuple)) and len(entry) == 3
+        ok = ok and all(isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in entry)
+        if not ok or not entry[0] < entry[1] or not 0.0 < entry[2] <= 2.0:
+            raise ValueError(f"{key}={value!r} is invalid: each entry must be (x_start, x_end, mu_max) with x_start < x_end and 0 < mu_max <= 2")
+        entries.append((float(entry[0]), float(entry[1]), float(entry[2])))
+    return tuple(entries)
+
+
+def _prior(key: str, value: Any) -> Any:
+    if isinstance(value, str):
+        return choice(("estimated", "true", "uniform"))(key, value)
+    if value is None:
+        raise ValueError(f"{key}=None is invalid: expected 'estimated', 'true', 'uniform' or a list of (x_start, x_end, mu_max)")
+    return _mu_map(key, value)
+
+
+def _vehicle_params(key: str, value: Any) -> Any:
+    if value is not None and not isinstance(value, dict):
+        raise ValueError(f"{key}={value!r} is invalid: expected None or a dict of VehicleParams fields")
+    return value
+
+
+VALIDATORS = {
+    "scenario": choice(tuple(SCENARIOS)),
+    "vehicle": choice(("fpev2_kanon", "e_runner")),
+    "vehicle_params": _vehicle_params,
+    "drive": optional(choice(("4wd", "fwd", "rwd"))),
+    "x_final": number_or_range(1.0, 200.0),
+    "v_initial": number_or_range(0.5, 30.0),
+    "v_final": number_or_range(0.5, 30.0),
+    "mu_default": number_or_range(0.05, 1.5),
+    "friction_map": _mu_map,
+    "patch_probability": number(0.0, 1.0),
+    "patch_mu": number_or_range(0.05, 1.5),
+    "patch_start": number_or_range(-200.0, 200.0),
+    "patch_length": number_or_range(0.0, 200.0),
+    "lambda_p0": optional(number(0.02, 0.5)),
+    "prior_map": _prior,
+    "prior_mu": number(0.05, 1.5),
+    "policy_frequency": number(1, 10000, integer=True),
+    "simulation_frequency": number(1, 100000, integer=True),
+    "time_limit_factor": number(1.0, 100.0),
+    "stop_speed": number(0.0, 5.0),
+    "speed_weight": number(0.0, 1e3),
+    "distance_weight": number(0.0, 1e3),
+    "success_tolerance": number(0.0, 10.0),
+    "speed_noise_std": number(0.0, 10.0),
+    "accel_noise_std": number(0.0, 10.0),
+}
+
+
+def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """Validated configuration of MinimumTime-v0 (defaults ← scenario ← kwargs)."""
+    config = resolve_config("MinimumTime-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+    if config["simulation_frequency"] % config["policy_frequency"]:
+        raise ValueError(
+            f"MinimumTime-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of "
+            f"policy_frequency={config['policy_frequency']}"
+        )
+    if config["stop_speed"] >= config["v_initial"][0]:
+        raise ValueError(f"MinimumTime-v0: stop_speed={config['stop_speed']} is invalid: it must be below v_initial {config['v_initial']}")
+    return config
+
+
+@dataclass
+class Episodes:
+    """Episode specifications (M rows) drawn ahead of use: roads, prior maps, targets, oracle."""
+
+    x_final: np.ndarray
+    v_initial: np.ndarray
+    v_final: np.ndarray
+    true_segments: np.ndarray  # (M, K, 3)
+    true_default: np.ndarray
+    prior_segments: np.ndarray  # (M, Kp, 3)
+    prior_default: np.ndarray
+    oracle_t_final: np.ndarray
+    oracle_t_switch: np.ndarray
+
+    def row(self, i: int) -> dict[str, np.ndarray]:
+        return {name: value[i] for name, value in vars(self).items()}
+
+
+class MinimumTimeTask:
+    """Batched task logic of MinimumTime-v0; the single env is a batch of one."""
+
+    def __init__(self, num_envs: int, config: dict[str, Any]):
+        self.num_envs = num_envs
+        self.config = config
+        vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
+        if config["drive"] is not None:
+            vehicle = vehicle.with_drive(config["drive"])
+        self.vehicle: VehicleParams = vehicle
+        self.arrays = lon.VehicleArrays.from_params(vehicle)
+        self.lambda_p0 = vehicle.lambda_p0 if config["lambda_p0"] is None else config["lambda_p0"]
+        self.driven = vehicle.driven_axles
+        self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
+        self.n_axles = len(self.driven)
+        self.dt = 1.0 / config["policy_frequency"]
+        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
+        self.estimation = EstimationSettings()
+        # The oracle's grid: ORACLE_STEP on the longest track the config allows (fixed, so an
+        # episode's oracle does not depend on the others generated with it).
+        self.oracle_points = int(np.ceil(config["x_final"][1] / ORACLE_STEP)) + 1
+        self.noise = (config["speed_noise_std"], config["accel_noise_std"])
+        self._noisy = self.noise[0] > 0 or self.noise[1] > 0
+
+        fixed = config["friction_map"]
+        self.n_true = max(1, len(fixed) if fixed is not None else 1)
+        prior = config["prior_map"]
+        if prior == "estimated":
+            x_end = config["x_final"][1] + ESTIMATION_MARGIN + vehicle.l_front
+            self.n_prior = int((run_duration(x_end, self.estimation) - self.estimation.dt) * self.estimation.frequency) + 1
+        elif prior == "true":
+            self.n_prior = self.n_true
+        else:
+            self.n_prior = max(1, len(prior) if isinstance(prior, tuple) else 1)
+
+        n = num_envs
+        self.state = lon.LongitudinalState.zeros(n)
+        self.true_segments = np.zeros((n, self.n_true, 3))
+        self.true_default = np.ones(n)
+        self.road = road_from_segments(self.true_segments, self.true_default, self.lambda_p0)
+        self.prior_segments = np.zeros((n, self.n_prior, 3))
+        self.prior_default = np.ones(n)
+        self.x_final = np.ones(n)
+        self.v_initial = np.ones(n)
+        self.v_final = np.ones(n)
+        self.oracle_t_final = np.ones(n)
+        self.oracle_t_switch = np.ones(n)
+        self.max_steps = np.ones(n, dtype=np.int64)
+        self.episode_streams = rng.seed_states(np.arange(n))
+        self.noise_streams = rng.seed_states(np.arange(n))
+        self.pools: list[list[dict[str, np.ndarray]]] = [[] for _ in range(n)]
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.prev_action = np.zeros((n, self.n_axles))
+        self.t_final = np.full(n, np.nan)
+        self.v_cross = np.full(n, np.nan)
+        self.v_peak = np.zeros(n)
+        self.t_peak = np.zeros(n)
+        self.accel = np.zeros(n)
+        self.dt_column = np.full(n, self.dt)
+        self.preview = np.asarray(PREVIEW_DISTANCES)
+        size = 4 + 3 * self.n_axles + len(PREVIEW_DISTANCES)
+        self.obs = np.zeros((n, size), dtype=np.float32)
+        self.obs_high = observation_bounds(self.n_axles)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
+        self.single_observation_space = box(self.obs_high)
+        self.primary_metric = ("limit_ratio", 1.0)
+        ranges = ("x_final", "mu_default")
+        self.fixed_road = all(config[k][0] == config[k][1] for k in ranges) and (
+            config["friction_map"] is not None or config["patch_probability"] == 0.0
+        )
+
+    # ---------------------------------------------------------------- episodes
+    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
+        """Row i's episodes come from its episode stream, its sensor noise from a second stream
+        (so how many episodes are generated ahead never changes what a row sees)."""
+        self.episode_streams[index] = rng.seed_states(seeds)
+        self.noise_streams[index] = rng.seed_states(seeds + (1 << 40))
+        for i in index:
+            self.pools[i] = []
+
+    def _refill(self) -> None:
+        """Top up every row's pool to POOL_SIZE episodes, all generated in one batch."""
+        rows, draws = [], []
+        for i in range(self.num_envs):
+            missing = POOL_SIZE - len(self.pools[i])
+            if missing <= 0:
+                continue
+            stream, u = rng.uniform(self.episode_streams[i : i + 1], missing * EPISODE_DRAWS)
+            self.episode_streams[i] = stream[0]
+            rows += [i] * missing
+            draws.append(u.reshape(missing, EPISODE_DRAWS))
+        if not rows:
+            return
+        episodes = self.generate(np.concatenate(draws))
+        for k, i in enumerate(rows):
+            self.pools[i].append(episodes.row(k))
+
+    def generate(self, u: np.ndarray) -> Episodes:
+        """Episode specifications from uniform draws u (M, EPISODE_DRAWS): road, targets,
+        prior map (the estimation run when prior_map="estimated") and the oracle."""
+        cfg = self.config
+        m = u.shape[0]
+        x_final = _draw(cfg["x_final"], u[:, 0])
+        v_initial = _draw(cfg["v_initial"], u[:, 1])
+        v_final = _draw(cfg["v_final"], u[:, 2])
+        true_default = _draw(cfg["mu_default"], u[:, 3])
+        segments = np.zeros((m, self.n_true, 3))
+        if cfg["friction_map"] is not None:
+            segments[:] = np.asarray(cfg["friction_map"])
+        else:
+            start = _draw(cfg["patch_start"], u[:, 5])
+            present = u[:, 4] < cfg["patch_probability"]
+            segments[:, 0, 0] = np.where(present, start, 0.0)  # an absent patch is empty: [0, 0)
+            segments[:, 0, 1] = np.where(present, start + _draw(cfg["patch_length"], u[:, 6]), 0.0)
+            segments[:, 0, 2] = _draw(cfg["patch_mu"], u[:, 7])
+        road = road_from_segments(segments, true_default, self.lambda_p0)
+        plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
+        # A start above the braking-limit curve cannot meet the target: start at 90 % of it.
+        if not plan.feasible.all():
+            v_initial = np.where(plan.feasible, v_initial, 0.9 * self._limit_at_start(road, x_final, v_final))
+            plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
+        prior_segments, prior_default = self._prior(segments, true_default, x_final, u[:, 8])
+        return Episodes(x_final, v_initial, v_final, segments, true_default, prior_segments, prior_default, plan.t_final, plan.t_switch)
+
+    def _limit_at_start(self, road: Any, x_final: np.ndarray, v_final: np.ndarray) -> np.ndarray:
+        return braking_limit_curve(road, self.vehicle, np.zeros_like(x_final), x_final, v_final, self.oracle_points)[1][:, 0]
+
+    def _prior(self, segments: np.ndarray, mu_default: np.ndarray, x_final: np.ndarray, u_noise: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The map the driver believes: true, uniform, explicit or estimated."""
+        prior = self.config["prior_map"]
+        m = segments.shape[0]
+        if prior == "true":
+            return segments.copy(), mu_default.copy()
+        if prior == "estimated":
+            return self._estimate(segments, mu_default, x_final, u_noise)
+        out = np.zeros((m, self.n_prior, 3))
+        if isinstance(prior, tuple):
+            out[:] = np.asarray(prior)
+        return out, np.full(m, self.config["prior_mu"])
+
+    def _estimate(self, segments: np.ndarray, mu_default: np.ndarray, x_final: np.ndarray, u_noise: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Estimation runs (DESIGN §2.3) for episodes, batched. A fixed noise-free road (tab6,
+        tab7) gives the same map every time: it is estimated once per process."""
+        # Every run covers the longest track the config allows, so a row's map depends only on
+        # its own road, never on the other episodes of the batch.
+        x_end = np.full(len(x_final), self.config["x_final"][1] + ESTIMATION_MARGIN + self.vehicle.l_front)
+        if self.fixed_road and not self._noisy:
+            key = (self.vehicle, self.lambda_p0, self.estimation, segments[0].tobytes(), float(mu_default[0]), float(x_end[0]))
+            if key not in _ESTIMATES:
+                found, default = self._run_estimation(segments[:1], mu_default[:1], x_end[:1], None)
+                _ESTIMATES[key] = (found[0], float(default[0]))
+            found, default = _ESTIMATES[key]
+            return np.repeat(found[None], len(x_final), axis=0), np.full(len(x_final), default)
+        streams = rng.seed_states((u_noise * 2**52).astype(np.int64)) if self._noisy else None
+        return self._run_estimation(segments, mu_default, x_end, streams)
+
+    def _run_estimation(self, segments: np.ndarray, mu_default: np.ndarray, x_end: np.ndarray, streams: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        road = road_from_segments(segments, mu_default, self.lambda_p0)
+        estimate, _ = estimate_friction_map(road, self.vehicle, float(np.max(x_end)), self.estimation, *self.noise, streams=streams)
+        found = np.zeros((len(x_end), self.n_prior, 3))
+        found[:, : estimate.segments.shape[1]] = estimate.segments
+        return found, estimate.mu_default
+
+    # ---------------------------------------------------------------- reset
+    def reset(self, index: np.ndarray) -> None:
+        """Start the next episode of each row in `index` (generating more when a pool is empty)."""
+        if any(not self.pools[i] for i in index):
+            self._refill()
+        for i in index:
+            episode = self.pools[i].pop(0)
+            self.x_final[i] = episode["x_final"]
+            self.v_initial[i] = episode["v_initial"]
+            self.v_final[i] = episode["v_final"]
+            self.true_segments[i] = episode["true_segments"]
+            self.true_default[i] = episode["true_default"]
+            self.prior_segments[i] = episode["prior_segments"]
+            self.prior_default[i] = episode["prior_default"]
+            self.oracle_t_final[i] = episode["oracle_t_final"]
+            self.oracle_t_switch[i] = episode["oracle_t_switch"]
+        self.road = road_from_segments(self.true_segments, self.true_default, self.lambda_p0)
+        time_limit = self.config["time_limit_factor"] * self.oracle_t_final[index] + 1.0
+        self.max_steps[index] = np.ceil(time_limit / self.dt).astype(np.int64)
+        self.state.set_rolling(index, self.v_initial[index], self.arrays.radius)
+        self.steps[index] = 0
+        self.prev_action[index] = 0.0
+        self.t_final[index] = np.nan
+        self.v_cross[index] = np.nan
+        self.v_peak[index] = self.v_initial[index]
+        self.t_peak[index] = 0.0
+        self.accel[index] = 0.0
+        self._observe(index, reset=True)
+
+    # ---------------------------------------------------------------- step
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows one control period; (obs, reward, terminated, truncated, components)."""
+        action = np.minimum(np.maximum(action, -1.0), 1.0)
+        command = action * self.arrays.torque_max
+        x_prev, v_prev = self.state.position, self.state.speed
+        t_prev = self.steps * self.dt
+        record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
+        self.steps += 1
+        self.accel = record.mean_accel
+        x_new, v_new = self.state.position, self.state.speed
+
+        faster = v_new > self.v_peak
+        self.v_peak = np.where(faster, v_new, self.v_peak)
+        self.t_peak = np.where(faster, t_prev + self.dt, self.t_peak)
+        crossed = x_new >= self.x_final
+        fraction = np.clip((self.x_final - x_prev) / np.maximum(x_new - x_prev, 1e-12), 0.0, 1.0)
+        self.t_final = np.where(crossed, t_prev + fraction * self.dt, np.nan)
+        self.v_cross = np.where(crossed, v_prev + fraction * (v_new - v_prev), np.nan)
+        stalled = ~crossed & (v_new < self.config["stop_speed"])
+        terminated = crossed | stalled
+        truncated = ~terminated & (self.steps >= self.max_steps)
+
+        time_term = -np.where(crossed, fraction, 1.0) * self.dt
+        distance_left = np.maximum(self.x_final - x_new, 0.0)
+        speed_error = np.abs(np.where(crossed, self.v_cross, v_new) - self.v_final)
+        ended = terminated | truncated
+        terminal = np.where(
+            ended, -self.config["speed_weight"] * np.where(stalled, self.v_final, speed_error) - self.config["distance_weight"] * distance_left, 0.0
+        )
+        self.prev_action = action
+        self._observe(slice(None))
+        parts = {"reward_time": time_term, "reward_terminal": terminal}
+        return self.obs, time_term + terminal, terminated, truncated, parts
+
+    def _observe(self, index: Any, reset: bool = False) -> None:
+        """Sensors and the prior-map preview → scaled observation rows."""
+        speed = self.state.speed[index]
+        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven_columns]
+        accel = self.accel[index]
+        if self._noisy and not reset:
+            self.noise_streams, z = rng.normal(self.noise_streams, 2 + self.n_axles)
+            speed = speed + self.noise[0] * z[:, 0]
+            wheel = wheel + self.noise[0] * z[:, 2:]
+            accel = accel + self.noise[1] * z[:, 1]
+        position = self.state.position[index]
+        a = self.n_axles
+        obs = self.obs
+        obs[index, 0] = speed / SPEED_SCALE
+        obs[index, 1 : 1 + a] = wheel / SPEED_SCALE
+        obs[index, 1 + a] = (self.x_final[index] - position) / DISTANCE_SCALE
+        obs[index, 2 + a] = accel / GRAVITY
+        obs[index, 3 + a] = self.v_final[index] / SPEED_SCALE
+        obs[index, 4 + a : 4 + 2 * a] = slip_ratio(wheel, speed[:, None])
+        obs[index, 4 + 2 * a : 4 + 3 * a] = self.prev_action[index]
+        ahead = position[:, None] + self.preview
+        obs[index, 4 + 3 * a :] = map_mu_max(self.prior_segments[index], self.prior_default[index], ahead)
+        np.minimum(obs, self.obs_high, out=obs)
+        np.maximum(obs, -self.obs_high, out=obs)
+
+    # ---------------------------------------------------------------- info and metrics
+    def step_info(self) -> dict[str, np.ndarray]:
+        """What every controller may read: the prior map and the targets (not the true map)."""
+        return {
+            "dt": self.dt_column.copy(),
+            "prior_map": self.prior_segments.copy(),
+            "prior_mu_default": self.prior_default.copy(),
+            "x_final": self.x_final.copy(),
+            "v_final_target": self.v_final.copy(),
+        }
+
+    def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
+        """Reward-independent metrics in physical units for rows `index` (episode end)."""
+        t_final, v_final = self.t_final[index], self.v_cross[index]
+        finished = np.isfinite(t_final)
+        error = np.abs(v_final - self.v_final[index])
+        success = finished & (error <= self.config["success_tolerance"])
+        return {
+            "t_final": t_final,
+            "v_final": v_final,
+            "v_final_error": error,
+            "success": success.astype(np.float64),
+            # The switch from traction to braking is where the speed peaks (as in the oracle);
+            # NaN when the car never slowed down by SWITCH_DROP after its peak.
+            "t_switch": np.where(self.v_peak[index] - self._end_speed(index) > SWITCH_DROP, self.t_peak[index], np.nan),
+            "distance_short": np.maximum(self.x_final[index] - self.state.position[index], 0.0),
+            "oracle_t_final": self.oracle_t_final[index],
+            "oracle_t_switch": self.oracle_t_switch[index],
+            # Only a maneuver that meets the terminal condition is comparable with the oracle
+            # (full throttle "beats" it by crossing the line at twice the target speed).
+            "limit_ratio": np.where(success, self.oracle_t_final[index] / np.where(finished, t_final, 1.0), 0.0),
+        }
+
+    def _end_speed(self, index: np.ndarray) -> np.ndarray:
+        return np.where(np.isfinite(self.v_cross[index]), self.v_cross[index], self.state.speed[index])
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals (driven axles) for plots: not seen by controllers."""
+        wheel = self.arrays.radius * self.state.wheel_speed[:, self.driven]
+        return {
+            "time": self.steps * self.dt,
+            "position": self.state.position.copy(),
+            "speed": self.state.speed.copy(),
+            "wheel_speed": wheel,
+            "slip": slip_ratio(wheel, self.state.speed[:, None]),
+            "motor_torque": self.state.motor_torque[:, self.driven].copy(),
+        }
+
+    def render_frame(self, i: int) -> np.ndarray:
+        from envs.render_minimum_time import render_frame
+
+        return render_frame(self, i)
+
+
+def observation_bounds(n_axles: int) -> np.ndarray:
+    """Upper bounds of the observation (lower = −upper); observations are clipped to them."""
+    high = [5.0] * (1 + n_axles) + [5.0, 5.0, 5.0] + [1.0] * (2 * n_axles) + [2.0] * len(PREVIEW_DISTANCES)
+    return np.array(high, dtype=np.float32)
+
+
+def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
+    low, high = bounds
+    return low + (high - low) * u
+
+
+def make_task(num_envs: int, kwargs: dict[str, Any]) -> MinimumTimeTask:
+    return MinimumTimeTask(num_envs, make_config(kwargs))
+
+
+class MinimumTimeEnv(TaskEnv):
+    """
+    ## Description
+
+    Minimum-time straight-line maneuver of the in-wheel-motor FPEV2-Kanon (Fuse-thesis §4,
+    DESIGN §2.3–2.4): from (X0 = 0, V0) reach the finish line Xf at speed Vf as early as
+    possible, on a road whose maximum friction μmax(X) changes along the way. The optimum
+    with an ideal force limit |F_all| ≤ μmax(X) M g is bang-bang: full traction until the
+    state meets the braking-limit curve V_lim(X) (full braking backwards from (Xf, Vf)), then
+    full braking. The car only knows a *prior* map of μmax(X): the thesis builds it by a first
+    run with a sinusoidal slip-ratio excitation and a driving force observer (DFO, eq. 3-7,
+    `prior_map="estimated"`, the default); without it (a uniform μ = 0.5 guess) the car brakes
+    too late on a low-μ patch and arrives too fast.
+
+    Physics (envs.core, as in Traction-v0): per-wheel rotational dynamics, Magic Formula tires
+    with peak μmax at slip λp0 (0.16), motor torque and power limits with a 5 ms lag, load
+    transfer (eqs. 4-4, 4-5) and driving resistance (eq. 3-5, Tab. 6: a = 109 N, c = 0.602).
+
+    ## Action Space
+
+    `Box(-1, 1, (A,), float32)`, A = number of driven axles (2 for the 4WD FPEV2-Kanon): the
+    torque of both wheels of each driven axle as a fraction of the motor torque limit;
+    negative values brake. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
+
+    ## Observation Space
+
+    `Box(-high, high, (4 + 3A + 11,), float32)`, clipped to the bounds:
+
+    | Index | Observation | Unit | Scaling | Bound |
+    |---|---|---|---|---|
+    | 0 | vehicle speed V | m/s | / 20 | ±5 |
+    | 1 … A | wheel speed r·ω of each driven axle | m/s | / 20 | ±5 |
+    | A + 1 | distance to go Xf − X | m | / 40 | ±5 |
+    | A + 2 | longitudinal acceleration (mean over the control period) | m/s² | / 9.81 | ±5 |
+    | A + 3 | target speed at the finish Vf | m/s | / 20 | ±5 |
+    | A + 4 … 2A + 3 | slip ratio of each driven axle, from the measured speeds | – | 1 | ±1 |
+    | 2A + 4 … 3A + 3 | previous (clipped) action | – | 1 | ±1 |
+    | 3A + 4 … 3A + 14 | prior-map μmax at 0, 2, 4, …, 20 m ahead of the CG | – | 1 | ±2 |
+
+    The preview comes from the *prior* map, never from the true one unless
+    `prior_map="true"`. Speeds and acceleration carry the optional sensor noise.
+
+    ## Rewards
+
+    −dt per step (`info["reward_time"]`; on the finishing step only the part of the step
+    before the line), so the return is −t_final. When the episode ends,
+    `info["reward_terminal"]` = −`speed_weight`·|V − Vf| (1 s per m/s by default: an error of
+    0.3 m/s costs as much as 0.3 s) − `distance_weight`·(distance still to go) (1 s per m); a
+    car that stops short is charged `speed_weight`·Vf plus the distance.
+
+    ## Starting State
+
+    X = 0 at speed V0, wheels rolling freely, motor torque 0. Per episode (all from the env's
+    own generator): Xf, V0, Vf, μ elsewhere (`mu_default`) and, unless `friction_map` is
+    given, with probability `patch_probability` one patch of μ `patch_mu` starting at
+    `patch_start` m and `patch_length` m long. A start above the true braking-limit curve
+    (infeasible) is lowered to 90 % of V_lim(0).
+
+    ## Episode End
+
+    Termination when the CG crosses Xf, or when the car stops short (V < `stop_speed`).
+    Truncation at `time_limit_factor` × the oracle's time + 1 s. At the end,
+    `info["episode_metrics"]` holds `t_final` (s, the crossing time interpolated within the
+    step, NaN if not reached), `v_final` (m/s at the line), `v_final_error` (|v_final − Vf|),
+    `success` (1 when finished with `v_final_error` ≤ `success_tolerance` = 0.3 m/s),
+    `t_switch` (s, the time of the peak speed, where traction gave way to braking, as in the
+    oracle; NaN when the speed never fell 0.1 m/s below its peak),
+    `distance_short` (m left), `oracle_t_final` and `oracle_t_switch` (the optimal bang-bang
+    maneuver on the *true* map with the ideal force limit, DESIGN §2.4, 1 cm grid) and
+    `limit_ratio = oracle_t_final / t_final` for a successful episode, 0 otherwise (a car that
+    crosses the line far too fast has not done the maneuver: full throttle would "beat" the
+    oracle).
+
+    `info` at every step holds `dt`, the prior map `prior_map` ((K, 3) rows x_start, x_end,
+    μmax; later rows override earlier ones, empty rows have x_start ≥ x_end),
+    `prior_mu_default` (μmax elsewhere), `x_final` and `v_final_target`: what the driver knows.
+
+    ## Arguments
+
+    | Keyword | Default | Meaning |
+    |---|---|---|
+    | `scenario` | `"default"` | `"default"` (random), `"tab7"` (12 m, μ 0.27, 3 → 3 m/s), `"tab6"` (30 m, μ 0.2 on 20–25 m, 0.5 elsewhere, 3 → 3 m/s) |
+    | `vehicle`, `vehicle_params`, `drive` | FPEV2-Kanon, 4WD | preset, field overrides, `"4wd"`/`"fwd"`/`"rwd"` |
+    | `x_final` | (15, 40) | finish line Xf in m, number or (lo, hi) |
+    | `v_initial`, `v_final` | (1, 5), (1, 4) | start speed V0 and target Vf in m/s |
+    | `mu_default` | (0.3, 0.5) | μmax where no patch lies |
+    | `friction_map` | `None` | fixed patches `[(x_start, x_end, mu_max), …]` (replaces the random patch) |
+    | `patch_probability`, `patch_mu`, `patch_start`, `patch_length` | 0.7, (0.15, 0.3), (5, 30), (3, 10) | the random patch |
+    | `lambda_p0` | car's (0.16) | peak slip of the tire curves |
+    | `prior_map` | `"estimated"` | `"estimated"` (estimation run, DESIGN §2.3), `"true"`, `"uniform"` (μ = `prior_mu` everywhere) or an explicit map over `prior_mu` |
+    | `prior_mu` | 0.5 | μmax of the uniform or explicit prior elsewhere |
+    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz |
+    | `time_limit_factor` | 2.0 | truncation after this multiple of the oracle time (+1 s) |
+    | `stop_speed` | 0.05 | m/s below which the car has stopped short |
+    | `speed_weight`, `distance_weight` | 1.0, 1.0 | terminal penalty in s per m/s and s per m |
+    | `success_tolerance` | 0.3 | m/s |
+    | `speed_noise_std`, `accel_noise_std` | 0, 0 | sensor noise (also in the estimation run) |
+
+    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
+
+    Episodes are generated `POOL_SIZE` = 16 at a time per row (one batched estimation run and
+    oracle for all of them); identical noise-free roads (`tab6`, `tab7`) are estimated once.
+    The pool only batches work: row i's episodes come from its own stream in order.
+
+    ## Vectorized environment
+
+    `gym.make_vec("chassis/MinimumTime-v0", num_envs=N, vectorization_mode="vector_entry_point")`
+    returns `MinimumTimeVectorEnv` with same-step autoreset; sub-env i reset with seed s
+    behaves exactly like this env reset with seed s + i.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    make_task = staticmethod(make_task)
+
+
+class MinimumTimeVectorEnv(TaskVectorEnv):
+    """Native batched MinimumTime-v0 (see `MinimumTimeEnv`). Same-step autoreset."""
+
+    make_task = staticmethod(make_task)

@@ -1,0 +1,53 @@
+"""rgb_array frames of MinimumTime-v0: the true and the prior μmax(X) along the whole track,
+the car (wheels coloured by slip) and the finish line, and the speed so far against the
+oracle's braking-limit target."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+from envs.core.roads import map_mu_max  # noqa: E402
+from envs.core.tires import slip_ratio  # noqa: E402
+
+
+def render_frame(task: Any, i: int) -> np.ndarray:
+    """One frame (H, W, 3) uint8 of sub-env i."""
+    x, speed = float(task.state.position[i]), float(task.state.speed[i])
+    x_final = float(task.x_final[i])
+    grid = np.linspace(-2.0, x_final + 4.0, 400)
+    true_mu = map_mu_max(task.true_segments[i : i + 1], task.true_default[i : i + 1], grid[None, :])[0]
+    prior_mu = map_mu_max(task.prior_segments[i : i + 1], task.prior_default[i : i + 1], grid[None, :])[0]
+    fig, (ax_road, ax_speed) = plt.subplots(2, 1, figsize=(6.4, 4.8), gridspec_kw={"height_ratios": [1.2, 1]})
+    ax_road.fill_between(grid, 0.0, true_mu, color="tab:green", alpha=0.35, step="mid", label="true μmax(X)")
+    ax_road.plot(grid, prior_mu, "k--", lw=1.2, label="prior map")
+    ax_road.axvline(x_final, color="tab:red", lw=2, label="finish")
+    wheel_speed = task.arrays.radius * task.state.wheel_speed[i]
+    slips = slip_ratio(wheel_speed, np.full(2, speed))
+    top = 1.05 * max(true_mu.max(), prior_mu.max())
+    ax_road.add_patch(Rectangle((x - task.vehicle.l_rear - 0.4, 0.8 * top), task.vehicle.wheelbase + 0.8, 0.12 * top, color="0.2"))
+    for j, offset in enumerate(task.arrays.axle_offset):
+        # Markers stay round whatever the axes' aspect.
+        ax_road.plot([x + offset], [0.8 * top], "o", ms=11, color=plt.cm.plasma(min(abs(slips[j]) / 0.3, 1.0)))
+    ax_road.set_xlim(grid[0], grid[-1])
+    ax_road.set_ylim(0.0, top * 1.05)
+    ax_road.set_ylabel("μmax")
+    ax_road.legend(fontsize=7, loc="lower left")
+    ax_road.set_title(f"t = {task.steps[i] * task.dt:.2f} s   V = {speed:.2f} m/s   target {task.v_final[i]:.2f} m/s at {x_final:.1f} m")
+    ax_speed.barh([1], [speed], color="tab:blue", label="V")
+    ax_speed.barh([0], [float(task.v_final[i])], color="tab:red", label="V_f target")
+    ax_speed.barh([2], [float(task.v_peak[i])], color="0.6", label="peak V so far")
+    ax_speed.set_yticks([0, 1, 2], ["target", "speed", "peak"])
+    ax_speed.set_xlabel("m/s   (wheel colour: |λ|)")
+    ax_speed.set_xlim(0.0, max(12.0, float(task.v_peak[i]) * 1.1))
+    fig.tight_layout()
+    fig.canvas.draw()
+    frame = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    plt.close(fig)
+    return frame

@@ -1,0 +1,218 @@
+"""chassis/MinimumTime-v0: API contracts, oracle, episode ends, vectorisation, validation."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from envs.minimum_time import METRICS, PREVIEW_DISTANCES, MinimumTimeEnv, MinimumTimeVectorEnv
+
+ENV_ID = "chassis/MinimumTime-v0"
+
+
+@pytest.mark.parametrize("kwargs", [{"scenario": "tab7"}, {"prior_map": "true", "speed_noise_std": 0.05, "accel_noise_std": 0.2}])
+def test_env_checkers(kwargs):
+    env = gym.make(ENV_ID, **kwargs)
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(MinimumTimeEnv(**kwargs), warn=True)
+
+
+def test_registration_and_vector_entry_point():
+    assert isinstance(gym.make("envs:chassis/MinimumTime-v0", prior_map="uniform").unwrapped, MinimumTimeEnv)
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", prior_map="uniform")
+    assert isinstance(vec, MinimumTimeVectorEnv)
+    obs, info = vec.reset(seed=0)
+    assert obs.shape == (2, 4 + 3 * 2 + len(PREVIEW_DISTANCES))
+    assert info["prior_map"].shape[0] == 2 and np.all(info["prior_mu_default"] == 0.5)
+
+
+@pytest.mark.parametrize("scenario, t_switch, t_final", [("tab7", 1.349, 2.559), ("tab6", 1.882, 3.983)])
+def test_oracle_reproduces_the_verified_times(scenario, t_switch, t_final):
+    """DESIGN §2.4: the optimal bang-bang on the true map, computed by the env (±0.5 %)."""
+    env = MinimumTimeEnv(scenario=scenario, prior_map="true")
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, terminated, truncated, info = env.step(np.ones(2))
+        done = terminated or truncated
+    metrics = info["episode_metrics"]
+    assert metrics["oracle_t_switch"] == pytest.approx(t_switch, rel=0.005)
+    assert metrics["oracle_t_final"] == pytest.approx(t_final, rel=0.005)
+
+
+def run_episode(env, action, seed=0):
+    env.reset(seed=seed)
+    total, steps = 0.0, 0
+    while True:
+        _, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        steps += 1
+        if terminated or truncated:
+            return total, steps, terminated, truncated, info
+
+
+def test_finish_line_time_is_interpolated_and_the_return_is_minus_time_and_penalty():
+    env = MinimumTimeEnv(scenario="tab7", prior_map="true")
+    total, steps, terminated, truncated, info = run_episode(env, np.ones(2))
+    m = info["episode_metrics"]
+    assert terminated and not truncated
+    assert (steps - 1) * env.dt < m["t_final"] <= steps * env.dt
+    assert m["v_final"] > 5.0 and m["success"] == 0.0  # full throttle arrives far too fast
+    assert m["v_final_error"] == pytest.approx(abs(m["v_final"] - 3.0))
+    assert np.isnan(m["t_switch"])  # it never braked
+    assert m["limit_ratio"] == 0.0  # a missed terminal condition is not a maneuver
+    assert total == pytest.approx(-m["t_final"] - m["v_final_error"], abs=1e-9)
+    assert info["reward_terminal"] == pytest.approx(-m["v_final_error"])
+
+
+def test_stopping_short_terminates_with_a_penalty():
+    env = MinimumTimeEnv(scenario="tab7", prior_map="true")
+    total, steps, terminated, truncated, info = run_episode(env, -np.ones(2))
+    m = info["episode_metrics"]
+    assert terminated and not truncated and np.isnan(m["t_final"]) and m["success"] == 0.0
+    assert m["distance_short"] == pytest.approx(12.0 - env.unwrapped.task.state.position[0]) and m["distance_short"] > 8.0
+    assert info["reward_terminal"] == pytest.approx(-3.0 - m["distance_short"])
+
+
+def test_time_limit_truncates():
+    env = MinimumTimeEnv(scenario="tab6", prior_map="true", time_limit_factor=1.0)
+    _, steps, terminated, truncated, info = run_episode(env, np.zeros(2))  # coasting on drag
+    assert truncated and not terminated
+    assert steps * env.dt == pytest.approx(info["episode_metrics"]["oracle_t_final"] + 1.0, abs=env.dt)
+    assert info["reward_terminal"] < -info["episode_metrics"]["distance_short"]
+
+
+def test_preview_shows_the_prior_not_the_truth():
+    uniform = MinimumTimeEnv(scenario="tab6", prior_map="uniform", prior_mu=0.5)
+    true = MinimumTimeEnv(scenario="tab6", prior_map="true")
+    obs_u, _ = uniform.reset(seed=0)
+    obs_t, _ = true.reset(seed=0)
+    preview = slice(4 + 3 * 2, None)
+    np.testing.assert_allclose(obs_u[preview], 0.5)
+    ahead = np.asarray(PREVIEW_DISTANCES)
+    np.testing.assert_allclose(obs_t[preview], np.where((ahead >= 20) & (ahead < 25), 0.2, 0.5), rtol=1e-6)
+    explicit = MinimumTimeEnv(scenario="tab6", prior_map=[(10.0, 14.0, 0.3)], prior_mu=0.6)
+    obs_e, info = explicit.reset(seed=0)
+    np.testing.assert_allclose(obs_e[preview], np.where((ahead >= 10) & (ahead < 14), 0.3, 0.6), rtol=1e-6)
+    np.testing.assert_allclose(info["prior_map"][0], [10.0, 14.0, 0.3])
+
+
+def test_estimated_prior_comes_from_the_estimation_run():
+    env = MinimumTimeEnv(scenario="tab6")  # prior_map="estimated" is the default
+    _, info = env.reset(seed=0)
+    prior = info["prior_map"]
+    centres = np.array([22.0, 10.0])
+    from envs.core.roads import map_mu_max
+
+    mu = map_mu_max(prior[None], np.array([info["prior_mu_default"]]), centres[None, :])[0]
+    np.testing.assert_allclose(mu, [0.2, 0.5], atol=0.05)
+    assert prior.shape[0] > 5  # one segment per slip sweep
+
+
+def test_vector_sub_env_equals_single_env_step_by_step():
+    """Sub-env i reset with seed s ≡ single env reset with seed s + i, across autoresets,
+    with sensor noise and estimated priors on random roads (the pooled episode generation
+    must not change what a row sees)."""
+    kwargs = dict(x_final=(8.0, 12.0), speed_noise_std=0.05, accel_noise_std=0.1)
+    n, seed = 3, 21
+    vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [MinimumTimeEnv(**kwargs) for _ in range(n)]
+    obs, info = vec.reset(seed=seed)
+    single_obs = [env.reset(seed=seed + i) for i, env in enumerate(singles)]
+    for i in range(n):
+        np.testing.assert_array_equal(obs[i], single_obs[i][0])
+        np.testing.assert_array_equal(info["prior_map"][i], single_obs[i][1]["prior_map"])
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(1500):
+        action = rng.uniform(0.0, 1.0, (n, 2))
+        obs, reward, terminated, truncated, info = vec.step(action)
+        for i, env in enumerate(singles):
+            o, r, te, tr, inf = env.step(action[i])
+            if te or tr:
+                ends += 1
+                np.testing.assert_array_equal(info["final_obs"][i], o)
+                for key, value in inf["episode_metrics"].items():
+                    np.testing.assert_equal(info["final_info"]["episode_metrics"][key][i], value)
+                o, inf = env.reset()
+                np.testing.assert_array_equal(info["prior_map"][i], inf["prior_map"])
+            np.testing.assert_array_equal(obs[i], o)
+            assert reward[i] == r and terminated[i] == te and truncated[i] == tr
+    assert ends >= n  # every row went through at least one autoreset
+
+
+def test_reset_with_a_seed_fully_determines_the_episode():
+    env = MinimumTimeEnv(prior_map="true", speed_noise_std=0.05)
+    first = run_episode(env, np.array([0.8, 0.8]), seed=5)
+    again = run_episode(env, np.array([0.8, 0.8]), seed=5)
+    assert first[:4] == again[:4]
+    np.testing.assert_equal(first[4]["episode_metrics"], again[4]["episode_metrics"])
+    other = run_episode(env, np.array([0.8, 0.8]), seed=6)
+    assert other[4]["episode_metrics"]["oracle_t_final"] != first[4]["episode_metrics"]["oracle_t_final"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"x_final_m": 3}, "unknown keyword"),
+        ({"prior_map": "guess"}, "prior_map"),
+        ({"prior_map": None}, "prior_map"),
+        ({"friction_map": [(5.0, 2.0, 0.3)]}, "friction_map"),
+        ({"friction_map": [(1.0, 2.0, -0.3)]}, "friction_map"),
+        ({"x_final": (30.0, 10.0)}, "x_final"),
+        ({"v_initial": float("nan")}, "v_initial"),
+        ({"stop_speed": 2.0}, "stop_speed"),
+        ({"simulation_frequency": 700}, "simulation_frequency"),
+        ({"vehicle_params": {"mass": -1.0}}, "mass"),
+        ({"scenario": "tab8"}, "scenario"),
+    ],
+)
+def test_invalid_kwargs_raise_naming_the_key(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        MinimumTimeEnv(**kwargs)
+
+
+def test_nan_actions_raise_and_out_of_range_actions_are_clipped():
+    env = MinimumTimeEnv(scenario="tab7", prior_map="true")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.array([np.nan, 0.0]))
+    other = MinimumTimeEnv(scenario="tab7", prior_map="true")
+    other.reset(seed=0)
+    np.testing.assert_array_equal(env.step(np.array([7.0, -9.0]))[0], other.step(np.array([1.0, -1.0]))[0])
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    actions=st.lists(st.tuples(st.floats(-1, 1), st.floats(-1, 1)), min_size=1, max_size=6),
+    mass=st.sampled_from([300.0, 847.0, 3000.0]),
+    mu=st.sampled_from([0.05, 0.3, 1.5]),
+    lambda_p0=st.sampled_from([0.02, 0.16, 0.5]),
+)
+def test_no_nan_for_bounded_action_sequences_at_parameter_edges(actions, mass, mu, lambda_p0):
+    env = MinimumTimeEnv(
+        scenario="tab7", prior_map="true", mu_default=mu, lambda_p0=lambda_p0, vehicle_params={"mass": mass}, x_final=3.0, v_initial=0.5, v_final=0.5
+    )
+    obs, _ = env.reset(seed=1)
+    for k in range(600):
+        obs, reward, terminated, truncated, info = env.step(np.array(actions[k % len(actions)]))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        assert np.all(np.isfinite(env.unwrapped.task.state.wheel_speed))
+        if terminated or truncated:
+            values = np.array([info["episode_metrics"][k] for k in METRICS if k not in ("t_final", "v_final", "v_final_error", "t_switch")])
+            assert np.all(np.isfinite(values))
+            obs, _ = env.reset()
+
+
+def test_rgb_array_render():
+    env = MinimumTimeEnv(scenario="tab6", prior_map="uniform", render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(200):
+        env.step(np.ones(2))
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    assert frame.std() > 10  # not a blank image
+    assert MinimumTimeEnv(scenario="tab7", prior_map="true").render() is None
