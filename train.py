@@ -46,6 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--eval-episodes", type=int, default=16, help="episodes per periodic evaluation (default: %(default)s)")
     parser.add_argument("--score-episodes", type=int, default=32, help="episodes of the final scoreboard; 0 skips it (default: %(default)s)")
     parser.add_argument("--score-seed", type=int, default=1000, help="seed of the final scoreboard's episode 0 (default: %(default)s)")
+    parser.add_argument(
+        "--time-budget", type=float, default=None, metavar="SECONDS", help="stop training after this wall-clock time (model saved as at the end); default: none"
+    )
     parser.add_argument("-f", "--log-folder", default="logs", help="root of the run folders (default: %(default)s)")
     parser.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto (default: %(default)s)")
     parser.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
@@ -159,7 +162,23 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
     return EvalCallback()
 
 
-def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: bool, device: str, resume: bool) -> Path:
+def time_budget_callback(seconds: float) -> Any:
+    """Stops training once `seconds` of wall-clock time have passed (checked every step)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class TimeBudget(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.deadline = time.perf_counter() + seconds
+
+        def _on_step(self) -> bool:
+            return time.perf_counter() < self.deadline
+
+    return TimeBudget()
+
+
+def train(
+    run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: bool, device: str, resume: bool, time_budget: float | None = None
+) -> Path:
     from stable_baselines3.common.vec_env import VecNormalize
 
     from agents.sb3 import ALGORITHMS, ConfigError, atomic_write, build_model, make_vec_env, normalize_kwargs, save_agent
@@ -186,7 +205,9 @@ def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: boo
     atomic_write(run_dir / "config.yml", lambda p: Path(p).write_text(yaml.safe_dump(run, sort_keys=False)))
     remaining = run["n_timesteps"] - model.num_timesteps
     callbacks = [make_callback(run, venv, eval_freq, eval_episodes)] if eval_freq > 0 else []
-    started = time.perf_counter()
+    if time_budget is not None:
+        callbacks.append(time_budget_callback(time_budget))
+    started, start_steps = time.perf_counter(), model.num_timesteps
     try:
         if remaining > 0:
             model.learn(remaining, callback=callbacks, progress_bar=progress, reset_num_timesteps=not resume, tb_log_name="run")
@@ -196,7 +217,7 @@ def train(run: dict[str, Any], eval_freq: int, eval_episodes: int, progress: boo
         raise SystemExit(130)
     elapsed = time.perf_counter() - started
     save_agent(model, venv, run_dir)
-    print(f"trained {run['algo']} on {run['env']}: {model.num_timesteps} timesteps in {elapsed:.0f} s ({max(remaining, 0) / max(elapsed, 1e-9):.0f} steps/s) → {run_dir}")
+    print(f"trained {run['algo']} on {run['env']}: {model.num_timesteps} timesteps in {elapsed:.0f} s ({(model.num_timesteps - start_steps) / max(elapsed, 1e-9):.0f} steps/s) → {run_dir}")
     return run_dir
 
 
@@ -219,9 +240,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.eval_episodes < 1 or args.score_episodes < 0:
             raise CliError("--eval-episodes must be >= 1 and --score-episodes >= 0")
+        if args.time_budget is not None and not args.time_budget > 0:
+            raise CliError(f"--time-budget must be a positive number of seconds, got {args.time_budget}")
         run = resolve_run(args)
         check_env_kwargs(run["env"], run["env_kwargs"])
-        train(run, args.eval_freq, args.eval_episodes, args.progress, args.device, resume=bool(args.resume))
+        train(run, args.eval_freq, args.eval_episodes, args.progress, args.device, resume=bool(args.resume), time_budget=args.time_budget)
         if args.score_episodes > 0:
             score(run, args.score_episodes, args.score_seed, args.device)
     except CliError as err:

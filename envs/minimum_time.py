@@ -230,6 +230,10 @@ class MinimumTimeTask:
         self.episode_streams = rng.seed_states(np.arange(n))
         self.noise_streams = rng.seed_states(np.arange(n))
         self.pools: list[list[dict[str, np.ndarray]]] = [[] for _ in range(n)]
+        # Per row: the seed's stream state and the episodes generated since (None once more
+        # than a pool), for replaying a reseed with the same seed.
+        self.seed_state: list[int | None] = [None] * n
+        self.history: list[list[dict[str, np.ndarray]] | None] = [None] * n
         self.steps = np.zeros(n, dtype=np.int64)
         self.prev_action = np.zeros((n, self.n_axles))
         self.t_final = np.full(n, np.nan)
@@ -253,11 +257,20 @@ class MinimumTimeTask:
     # ---------------------------------------------------------------- episodes
     def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
         """Row i's episodes come from its episode stream, its sensor noise from a second stream
-        (so how many episodes are generated ahead never changes what a row sees)."""
-        self.episode_streams[index] = rng.seed_states(seeds)
+        (so how many episodes are generated ahead never changes what a row sees).
+
+        Reseeding a row with the seed it already had replays the episodes generated since
+        (when they fit in one pool): periodic evaluations and scoreboards reuse the same
+        seeds, and need not repeat the estimation runs."""
+        states = rng.seed_states(seeds)
         self.noise_streams[index] = rng.seed_states(seeds + (1 << 40))
-        for i in index:
-            self.pools[i] = []
+        for i, state in zip(index, states):
+            if self.seed_state[i] == int(state) and self.history[i] is not None:
+                self.pools[i] = list(self.history[i])
+                continue
+            self.episode_streams[i] = state
+            self.seed_state[i] = int(state)
+            self.pools[i], self.history[i] = [], []
 
     def _refill(self) -> None:
         """Top up every row's pool to POOL_SIZE episodes, all generated in one batch."""
@@ -275,6 +288,10 @@ class MinimumTimeTask:
         episodes = self.generate(np.concatenate(draws))
         for k, i in enumerate(rows):
             self.pools[i].append(episodes.row(k))
+            history = self.history[i]
+            if history is not None:
+                history.append(episodes.row(k))
+                self.history[i] = history if len(history) <= POOL_SIZE else None
 
     def generate(self, u: np.ndarray) -> Episodes:
         """Episode specifications from uniform draws u (M, EPISODE_DRAWS): road, targets,

@@ -122,3 +122,28 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
     assert proc.returncode == 130, err
     assert "checkpoint saved" in out
     assert (run / "model.zip").is_file() and (run / "vecnormalize.pkl").is_file()
+
+
+def test_time_budget_stops_training_and_still_saves(tmp_path, capsys):
+    logs = tmp_path / "logs"
+    code = train.main(["-n", "100000000", "--time-budget", "2", "--n-envs", "8", "--eval-freq", "0", "--score-episodes", "0", "-f", str(logs), *TINY])
+    assert code == 0
+    run = logs / "ppo" / "chassis_Traction-v0_1"
+    from agents.sb3 import load_agent
+
+    steps = load_agent("ppo", run / "model.zip").model.num_timesteps
+    assert 0 < steps < 100_000_000
+    assert f"{steps} timesteps" in capsys.readouterr().out
+    assert train.main(["--time-budget", "0", "-f", str(logs)]) == 2
+
+
+def test_minimum_time_trains_and_scores_on_a_tiny_budget(tmp_path):
+    """The second env through the same CLI: PPO, its run folder and its scoreboard (tab7)."""
+    logs = tmp_path / "logs"
+    code = train.main(
+        ["--env", "chassis/MinimumTime-v0", "-n", "512", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "1", "-f", str(logs), "--env-kwargs", "scenario:'tab7'"]
+    )
+    assert code == 0
+    board = (logs / "ppo" / "chassis_MinimumTime-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    for name in ("bang_bang_estimated", "bang_bang_uniform", "bang_bang_true_map", "ppo", "physical limit"):
+        assert name in board

@@ -216,3 +216,19 @@ def test_rgb_array_render():
     assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
     assert frame.std() > 10  # not a blank image
     assert MinimumTimeEnv(scenario="tab7", prior_map="true").render() is None
+
+
+def test_reseeding_with_the_same_seed_replays_without_regenerating(monkeypatch):
+    env = MinimumTimeEnv(x_final=(10.0, 20.0))
+    first_obs, first_info = env.reset(seed=4)
+    run_episode(env, np.ones(2), seed=4)
+    calls = []
+    task = env.unwrapped.task
+    original = task.generate
+    monkeypatch.setattr(task, "generate", lambda u: calls.append(len(u)) or original(u))
+    obs, info = env.reset(seed=4)
+    assert calls == []  # replayed from the pool history: no new estimation run
+    np.testing.assert_array_equal(obs, first_obs)
+    np.testing.assert_array_equal(info["prior_map"], first_info["prior_map"])
+    env.reset(seed=5)
+    assert calls == [16]  # a new seed generates a fresh pool
