@@ -43,4 +43,7 @@ chassis/MinimumTime-v0:
   tau: 0.005
   learning_rate: !!float 3e-4
   ent_coef: auto
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  # gSDE for exploration on the maneuver's time scale, as for PPO (see configs/ppo.yml).
+  use_sde: true
+  sde_sample_freq: 64
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"

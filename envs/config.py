@@ -81,6 +81,37 @@ def speed_window(key: str, value: Any) -> Any:
     return (float(value[0]), float(value[1]))
 
 
+def _vehicle_params(key: str, value: Any) -> Any:
+    if value is not None and not isinstance(value, dict):
+        _fail(key, value, "None or a dict of VehicleParams fields")
+    return value
+
+
+#: Validators of the car keywords every longitudinal env shares.
+VEHICLE_VALIDATORS: dict[str, Validator] = {
+    "vehicle": choice(("fpev2_kanon", "e_runner")),
+    "vehicle_params": _vehicle_params,
+    "drive": optional(choice(("4wd", "fwd", "rwd"))),
+}
+
+
+def build_vehicle(config: Mapping[str, Any]) -> Any:
+    """The VehicleParams of a validated config: preset, field overrides, drive layout."""
+    from envs.core.presets import vehicle_from_config
+
+    vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
+    return vehicle if config["drive"] is None else vehicle.with_drive(config["drive"])
+
+
+def check_rates(env_name: str, config: Mapping[str, Any]) -> None:
+    """simulation_frequency must be a whole multiple of policy_frequency (highway-env style)."""
+    if config["simulation_frequency"] % config["policy_frequency"]:
+        raise ValueError(
+            f"{env_name}: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of "
+            f"policy_frequency={config['policy_frequency']}"
+        )
+
+
 def resolve_config(
     env_name: str,
     defaults: Mapping[str, Any],

@@ -9,12 +9,12 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.config import choice, number, number_or_range, optional, resolve_config
+from envs.car import LongitudinalCar, draw
+from envs.config import VEHICLE_VALIDATORS, check_rates, choice, number, number_or_range, optional, resolve_config
 from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
 from envs.core.minimum_time import bang_bang_plan, braking_limit_curve
-from envs.core.presets import VehicleParams, vehicle_from_config
 from envs.core.roads import map_mu_max, road_from_segments
 from envs.core.tires import slip_ratio
 
@@ -28,9 +28,11 @@ PREVIEW_DISTANCES = tuple(float(d) for d in range(0, 22, 2))
 ORACLE_STEP = 0.01
 #: Uniform draws per episode (always the same count, so streams stay aligned).
 EPISODE_DRAWS = 9
-#: Episodes generated ahead per row and batch: the estimation runs and oracles of many episodes
-#: are computed in one batched call (a run costs ~6,000 steps whatever the batch size).
+#: Episodes generated ahead per row: the estimation runs and oracles of many episodes are
+#: computed in one batched call (a run costs ~7,000 steps of fixed overhead whatever the batch
+#: size). The pool shrinks with the number of rows so one refill stays near BATCH_EPISODES.
 POOL_SIZE = 16
+BATCH_EPISODES = 1024
 #: Speed drop after the peak that marks a switch to braking [m/s].
 SWITCH_DROP = 0.1
 #: Estimation runs extend this far past the finish line [m].
@@ -113,17 +115,9 @@ def _prior(key: str, value: Any) -> Any:
     return _mu_map(key, value)
 
 
-def _vehicle_params(key: str, value: Any) -> Any:
-    if value is not None and not isinstance(value, dict):
-        raise ValueError(f"{key}={value!r} is invalid: expected None or a dict of VehicleParams fields")
-    return value
-
-
 VALIDATORS = {
     "scenario": choice(tuple(SCENARIOS)),
-    "vehicle": choice(("fpev2_kanon", "e_runner")),
-    "vehicle_params": _vehicle_params,
-    "drive": optional(choice(("4wd", "fwd", "rwd"))),
+    **VEHICLE_VALIDATORS,
     "x_final": number_or_range(1.0, 200.0),
     "v_initial": number_or_range(0.5, 30.0),
     "v_final": number_or_range(0.5, 30.0),
@@ -151,11 +145,7 @@ VALIDATORS = {
 def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     """Validated configuration of MinimumTime-v0 (defaults ← scenario ← kwargs)."""
     config = resolve_config("MinimumTime-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
-    if config["simulation_frequency"] % config["policy_frequency"]:
-        raise ValueError(
-            f"MinimumTime-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of "
-            f"policy_frequency={config['policy_frequency']}"
-        )
+    check_rates("MinimumTime-v0", config)
     if config["stop_speed"] >= config["v_initial"][0]:
         raise ValueError(f"MinimumTime-v0: stop_speed={config['stop_speed']} is invalid: it must be below v_initial {config['v_initial']}")
     return config
@@ -179,29 +169,17 @@ class Episodes:
         return {name: value[i] for name, value in vars(self).items()}
 
 
-class MinimumTimeTask:
+class MinimumTimeTask(LongitudinalCar):
     """Batched task logic of MinimumTime-v0; the single env is a batch of one."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
-        self.num_envs = num_envs
-        self.config = config
-        vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
-        if config["drive"] is not None:
-            vehicle = vehicle.with_drive(config["drive"])
-        self.vehicle: VehicleParams = vehicle
-        self.arrays = lon.VehicleArrays.from_params(vehicle)
+        super().__init__(num_envs, config)
+        vehicle = self.vehicle
         self.lambda_p0 = vehicle.lambda_p0 if config["lambda_p0"] is None else config["lambda_p0"]
-        self.driven = vehicle.driven_axles
-        self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
-        self.n_axles = len(self.driven)
-        self.dt = 1.0 / config["policy_frequency"]
-        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.estimation = EstimationSettings()
         # The oracle's grid: ORACLE_STEP on the longest track the config allows (fixed, so an
         # episode's oracle does not depend on the others generated with it).
         self.oracle_points = int(np.ceil(config["x_final"][1] / ORACLE_STEP)) + 1
-        self.noise = (config["speed_noise_std"], config["accel_noise_std"])
-        self._noisy = self.noise[0] > 0 or self.noise[1] > 0
 
         fixed = config["friction_map"]
         self.n_true = max(1, len(fixed) if fixed is not None else 1)
@@ -215,7 +193,6 @@ class MinimumTimeTask:
             self.n_prior = max(1, len(prior) if isinstance(prior, tuple) else 1)
 
         n = num_envs
-        self.state = lon.LongitudinalState.zeros(n)
         self.true_segments = np.zeros((n, self.n_true, 3))
         self.true_default = np.ones(n)
         self.road = road_from_segments(self.true_segments, self.true_default, self.lambda_p0)
@@ -229,6 +206,7 @@ class MinimumTimeTask:
         self.max_steps = np.ones(n, dtype=np.int64)
         self.episode_streams = rng.seed_states(np.arange(n))
         self.noise_streams = rng.seed_states(np.arange(n))
+        self.pool_size = int(np.clip(BATCH_EPISODES // n, 1, POOL_SIZE))
         self.pools: list[list[dict[str, np.ndarray]]] = [[] for _ in range(n)]
         # Per row: the seed's stream state and the episodes generated since (None once more
         # than a pool), for replaying a reseed with the same seed.
@@ -241,7 +219,6 @@ class MinimumTimeTask:
         self.v_peak = np.zeros(n)
         self.t_peak = np.zeros(n)
         self.accel = np.zeros(n)
-        self.dt_column = np.full(n, self.dt)
         self.preview = np.asarray(PREVIEW_DISTANCES)
         size = 4 + 3 * self.n_axles + len(PREVIEW_DISTANCES)
         self.obs = np.zeros((n, size), dtype=np.float32)
@@ -273,10 +250,10 @@ class MinimumTimeTask:
             self.pools[i], self.history[i] = [], []
 
     def _refill(self) -> None:
-        """Top up every row's pool to POOL_SIZE episodes, all generated in one batch."""
+        """Top up every row's pool to pool_size episodes, all generated in one batch."""
         rows, draws = [], []
         for i in range(self.num_envs):
-            missing = POOL_SIZE - len(self.pools[i])
+            missing = self.pool_size - len(self.pools[i])
             if missing <= 0:
                 continue
             stream, u = rng.uniform(self.episode_streams[i : i + 1], missing * EPISODE_DRAWS)
@@ -291,26 +268,26 @@ class MinimumTimeTask:
             history = self.history[i]
             if history is not None:
                 history.append(episodes.row(k))
-                self.history[i] = history if len(history) <= POOL_SIZE else None
+                self.history[i] = history if len(history) <= self.pool_size else None
 
     def generate(self, u: np.ndarray) -> Episodes:
         """Episode specifications from uniform draws u (M, EPISODE_DRAWS): road, targets,
         prior map (the estimation run when prior_map="estimated") and the oracle."""
         cfg = self.config
         m = u.shape[0]
-        x_final = _draw(cfg["x_final"], u[:, 0])
-        v_initial = _draw(cfg["v_initial"], u[:, 1])
-        v_final = _draw(cfg["v_final"], u[:, 2])
-        true_default = _draw(cfg["mu_default"], u[:, 3])
+        x_final = draw(cfg["x_final"], u[:, 0])
+        v_initial = draw(cfg["v_initial"], u[:, 1])
+        v_final = draw(cfg["v_final"], u[:, 2])
+        true_default = draw(cfg["mu_default"], u[:, 3])
         segments = np.zeros((m, self.n_true, 3))
         if cfg["friction_map"] is not None:
             segments[:] = np.asarray(cfg["friction_map"])
         else:
-            start = _draw(cfg["patch_start"], u[:, 5])
+            start = draw(cfg["patch_start"], u[:, 5])
             present = u[:, 4] < cfg["patch_probability"]
             segments[:, 0, 0] = np.where(present, start, 0.0)  # an absent patch is empty: [0, 0)
-            segments[:, 0, 1] = np.where(present, start + _draw(cfg["patch_length"], u[:, 6]), 0.0)
-            segments[:, 0, 2] = _draw(cfg["patch_mu"], u[:, 7])
+            segments[:, 0, 1] = np.where(present, start + draw(cfg["patch_length"], u[:, 6]), 0.0)
+            segments[:, 0, 2] = draw(cfg["patch_mu"], u[:, 7])
         road = road_from_segments(segments, true_default, self.lambda_p0)
         plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         # A start above the braking-limit curve cannot meet the target: start at 90 % of it.
@@ -425,14 +402,7 @@ class MinimumTimeTask:
 
     def _observe(self, index: Any, reset: bool = False) -> None:
         """Sensors and the prior-map preview → scaled observation rows."""
-        speed = self.state.speed[index]
-        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven_columns]
-        accel = self.accel[index]
-        if self._noisy and not reset:
-            self.noise_streams, z = rng.normal(self.noise_streams, 2 + self.n_axles)
-            speed = speed + self.noise[0] * z[:, 0]
-            wheel = wheel + self.noise[0] * z[:, 2:]
-            accel = accel + self.noise[1] * z[:, 1]
+        speed, wheel, accel, self.noise_streams = self.sensors(index, self.accel[index], self.noise_streams, reset)
         position = self.state.position[index]
         a = self.n_axles
         obs = self.obs
@@ -484,18 +454,6 @@ class MinimumTimeTask:
     def _end_speed(self, index: np.ndarray) -> np.ndarray:
         return np.where(np.isfinite(self.v_cross[index]), self.v_cross[index], self.state.speed[index])
 
-    def trace_signals(self) -> dict[str, np.ndarray]:
-        """True physical signals (driven axles) for plots: not seen by controllers."""
-        wheel = self.arrays.radius * self.state.wheel_speed[:, self.driven]
-        return {
-            "time": self.steps * self.dt,
-            "position": self.state.position.copy(),
-            "speed": self.state.speed.copy(),
-            "wheel_speed": wheel,
-            "slip": slip_ratio(wheel, self.state.speed[:, None]),
-            "motor_torque": self.state.motor_torque[:, self.driven].copy(),
-        }
-
     def render_frame(self, i: int) -> np.ndarray:
         from envs.render_minimum_time import render_frame
 
@@ -506,11 +464,6 @@ def observation_bounds(n_axles: int) -> np.ndarray:
     """Upper bounds of the observation (lower = −upper); observations are clipped to them."""
     high = [5.0] * (1 + n_axles) + [5.0, 5.0, 5.0] + [1.0] * (2 * n_axles) + [2.0] * len(PREVIEW_DISTANCES)
     return np.array(high, dtype=np.float32)
-
-
-def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
-    low, high = bounds
-    return low + (high - low) * u
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> MinimumTimeTask:
@@ -617,9 +570,10 @@ class MinimumTimeEnv(TaskEnv):
 
     Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
 
-    Episodes are generated `POOL_SIZE` = 16 at a time per row (one batched estimation run and
-    oracle for all of them); identical noise-free roads (`tab6`, `tab7`) are estimated once.
-    The pool only batches work: row i's episodes come from its own stream in order.
+    Episodes are generated ahead, up to 16 per row and about 1,024 per batch (one batched
+    estimation run and oracle for all of them); a fixed noise-free road (`tab6`, `tab7`) is
+    estimated once per process. This only batches work: row i's episodes come from its own
+    stream in order, and each one's map and oracle depend on its own road only.
 
     ## Vectorized environment
 

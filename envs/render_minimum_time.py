@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+from envs.rendering import figure_frame  # noqa: E402
 from envs.core.roads import map_mu_max  # noqa: E402
 from envs.core.tires import slip_ratio  # noqa: E402
 
@@ -46,8 +47,4 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     ax_speed.set_yticks([0, 1, 2], ["target", "speed", "peak"])
     ax_speed.set_xlabel("m/s   (wheel colour: |λ|)")
     ax_speed.set_xlim(0.0, max(12.0, float(task.v_peak[i]) * 1.1))
-    fig.tight_layout()
-    fig.canvas.draw()
-    frame = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
-    plt.close(fig)
-    return frame
+    return figure_frame(fig)

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
+from envs.rendering import figure_frame  # noqa: E402
 from envs.core.roads import MU_MAX, RoadBatch, friction_coefficient, surface_at  # noqa: E402
 from envs.core.tires import slip_ratio  # noqa: E402
 
@@ -59,8 +60,4 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     ax_curve.set_ylim(0.0, 1.4)
     ax_curve.grid(alpha=0.3)
     ax_curve.legend(fontsize=8)
-    fig.tight_layout()
-    fig.canvas.draw()
-    frame = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
-    plt.close(fig)
-    return frame
+    return figure_frame(fig)

@@ -9,10 +9,10 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.config import choice, number, number_or_range, optional, resolve_config, speed_window
+from envs.car import LongitudinalCar, draw
+from envs.config import VEHICLE_VALIDATORS, check_rates, choice, number, number_or_range, resolve_config, speed_window
 from envs.core import longitudinal as lon
 from envs.core import rng
-from envs.core.presets import VehicleParams, vehicle_from_config
 from envs.core.roads import SLIP_PEAK, SURFACES, RoadBatch, Surface, resolve_surface, surface_at
 from envs.core.tires import slip_ratio
 
@@ -94,11 +94,7 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     window, v_initial = config["speed_window"], config["v_initial"]
     if window is not None and v_initial[1] >= window[1]:
         raise ValueError(f"Traction-v0: v_initial={kwargs.get('v_initial', v_initial)!r} is invalid: it must stay below the speed_window's v_high {window[1]}")
-    if config["simulation_frequency"] % config["policy_frequency"]:
-        raise ValueError(
-            f"Traction-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of "
-            f"policy_frequency={config['policy_frequency']}"
-        )
+    check_rates("Traction-v0", config)
     if round(config["duration"] * config["policy_frequency"]) < 1:
         raise ValueError(f"Traction-v0: duration={config['duration']} is invalid: shorter than one control period 1/{config['policy_frequency']} s")
     return config
@@ -147,17 +143,9 @@ def _friction_map(key: str, value: Any) -> Any:
     return tuple(patches)
 
 
-def _vehicle_params(key: str, value: Any) -> Any:
-    if value is not None and not isinstance(value, dict):
-        raise ValueError(f"{key}={value!r} is invalid: expected None or a dict of VehicleParams fields")
-    return value
-
-
 VALIDATORS = {
     "scenario": choice(tuple(SCENARIOS)),
-    "vehicle": choice(("fpev2_kanon", "e_runner")),
-    "vehicle_params": _vehicle_params,
-    "drive": optional(choice(("4wd", "fwd", "rwd"))),
+    **VEHICLE_VALIDATORS,
     "surface": _surface_list,
     "surface_weights": _weights,
     "friction_map": _friction_map,
@@ -218,27 +206,16 @@ class SpeedWindow:
         return mean, np.where(reached, t_end - t_start, np.nan)
 
 
-class TractionTask:
+class TractionTask(LongitudinalCar):
     """Batched task logic of Traction-v0; the single env is a batch of one.
 
     Owns the physics state (envs.core), the scenario draws, sensors, reward and metrics.
     """
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
-        self.num_envs = num_envs
-        self.config = config
-        vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
-        if config["drive"] is not None:
-            vehicle = vehicle.with_drive(config["drive"])
-        self.vehicle: VehicleParams = vehicle
-        self.arrays = lon.VehicleArrays.from_params(vehicle)
-        self.driven = vehicle.driven_axles
-        # Driven axles are contiguous columns (front, rear or both): a slice avoids copies.
-        self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
-        self.n_axles = len(self.driven)
+        super().__init__(num_envs, config)
+        vehicle = self.vehicle
         self.driven_mask = np.asarray(vehicle.driven, dtype=np.float64)
-        self.dt = 1.0 / config["policy_frequency"]
-        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
         self.window = config["speed_window"] or (-np.inf, np.inf)
 
@@ -254,7 +231,6 @@ class TractionTask:
         self.fixed_patches = None if fixed is None else [(a, b, resolve_surface(s, lp0)) for a, b, s in fixed]
         n_patches = len(fixed) if fixed is not None else 1
 
-        self.state = lon.LongitudinalState.zeros(num_envs)
         self.road = RoadBatch.empty(num_envs, n_patches)
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
@@ -271,11 +247,9 @@ class TractionTask:
         self.obs_high = observation_bounds(self.n_axles)
         self.obs_low = -self.obs_high
         self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
-        self._noisy = config["speed_noise_std"] > 0 or config["accel_noise_std"] > 0
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
         self.single_observation_space = observation_space(self.n_axles)
         self.primary_metric = ("mean_accel", 1.0)
-        self.dt_column = np.full(num_envs, self.dt)
 
     # ---------------------------------------------------------------- reset
     def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
@@ -295,13 +269,13 @@ class TractionTask:
         else:
             present = u[:, 2] < cfg["patch_probability"]
             patch_pick = np.minimum((u[:, 3] * len(self.patch_table)).astype(int), len(self.patch_table) - 1)
-            start = _draw(cfg["patch_start"], u[:, 4])
+            start = draw(cfg["patch_start"], u[:, 4])
             self.road.patch_start[index, 0] = start
-            self.road.patch_end[index, 0] = np.where(present, start + _draw(cfg["patch_length"], u[:, 5]), start)
+            self.road.patch_end[index, 0] = np.where(present, start + draw(cfg["patch_length"], u[:, 5]), start)
             self.road.patch[index, 0] = self.patch_table[patch_pick]
 
         self.road.refresh_families()
-        speed = _draw(cfg["v_initial"], u[:, 1])
+        speed = draw(cfg["v_initial"], u[:, 1])
         self.state.set_rolling(index, speed, self.arrays.radius)
         self.speed0[index] = speed
         self.steps[index] = 0
@@ -381,14 +355,7 @@ class TractionTask:
 
         Noise is drawn for all rows on steps; the observation returned by reset is noise-free.
         """
-        speed = self.state.speed[index]
-        wheel = self.arrays.radius * self.state.wheel_speed[index][:, self.driven_columns]
-        accel = np.asarray(accel, dtype=np.float64)
-        if self._noisy and not reset:
-            self.streams, z = rng.normal(self.streams, 2 + self.n_axles)
-            speed = speed + self.config["speed_noise_std"] * z[:, 0]
-            wheel = wheel + self.config["speed_noise_std"] * z[:, 2:]
-            accel = accel + self.config["accel_noise_std"] * z[:, 1]
+        speed, wheel, accel, self.streams = self.sensors(index, accel, self.streams, reset)
         n = self.n_axles
         obs = self.obs
         obs[index, 0] = speed / SPEED_SCALE
@@ -400,18 +367,6 @@ class TractionTask:
         np.maximum(obs, self.obs_low, out=obs)
 
     # ---------------------------------------------------------------- metrics
-    def trace_signals(self) -> dict[str, np.ndarray]:
-        """True physical signals (driven axles) for plots: not seen by controllers."""
-        wheel = self.arrays.radius * self.state.wheel_speed[:, self.driven]
-        return {
-            "time": self.steps * self.dt,
-            "position": self.state.position.copy(),
-            "speed": self.state.speed.copy(),
-            "wheel_speed": wheel,
-            "slip": slip_ratio(wheel, self.state.speed[:, None]),
-            "motor_torque": self.state.motor_torque[:, self.driven].copy(),
-        }
-
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics in physical units for rows `index` (episode end)."""
         t = self.steps[index] * self.dt
@@ -435,11 +390,6 @@ def observation_bounds(n_axles: int) -> np.ndarray:
 
 def observation_space(n_axles: int) -> spaces.Box:
     return box(observation_bounds(n_axles))
-
-
-def _draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
-    low, high = bounds
-    return low + (high - low) * u
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> TractionTask:

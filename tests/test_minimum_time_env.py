@@ -27,6 +27,10 @@ def test_registration_and_vector_entry_point():
     obs, info = vec.reset(seed=0)
     assert obs.shape == (2, 4 + 3 * 2 + len(PREVIEW_DISTANCES))
     assert info["prior_map"].shape[0] == 2 and np.all(info["prior_mu_default"] == 0.5)
+    for mode, kwargs in (("sync", {}), ("async", {"context": "spawn"})):  # spawn: fresh interpreters
+        other = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode, vector_kwargs=kwargs, prior_map="uniform")
+        np.testing.assert_array_equal(other.reset(seed=0)[0], obs)
+        other.close()
 
 
 @pytest.mark.parametrize("scenario, t_switch, t_final", [("tab7", 1.349, 2.559), ("tab6", 1.882, 3.983)])
@@ -232,3 +236,19 @@ def test_reseeding_with_the_same_seed_replays_without_regenerating(monkeypatch):
     np.testing.assert_array_equal(info["prior_map"], first_info["prior_map"])
     env.reset(seed=5)
     assert calls == [16]  # a new seed generates a fresh pool
+
+
+def test_pool_size_only_batches_work():
+    """Generating 1 or 16 episodes ahead per row gives every row the same episode sequence."""
+    sequences = []
+    for pool_size in (1, 16):
+        vec = MinimumTimeVectorEnv(num_envs=2, prior_map="true")
+        vec.task.pool_size = pool_size
+        vec.reset(seed=3)
+        starts = []
+        for _ in range(3):
+            starts.append(np.stack([vec.task.x_final, vec.task.v_initial, vec.task.oracle_t_final]))
+            vec.task.reset(np.arange(2))
+        sequences.append(np.stack(starts))
+    np.testing.assert_array_equal(sequences[0], sequences[1])
+    assert MinimumTimeVectorEnv(num_envs=1024, prior_map="true").task.pool_size == 1
