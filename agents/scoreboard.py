@@ -109,7 +109,7 @@ def markdown(board: Scoreboard) -> str:
     own = [m for m in board.metric_names if not m.startswith("oracle_")]
     oracle = [m for m in board.metric_names if m.startswith("oracle_")]
     lines = [
-        f"## {board.env_id} — scenario `{board.scenario}`, {board.episodes} episodes, seeds {board.seed}…{board.seed + board.episodes - 1}",
+        f"## {board.env_id} — scenario `{board.scenario}`, {board.episodes} episode{'s' if board.episodes != 1 else ''}, seeds {board.seed}…{board.seed + board.episodes - 1}",
         "",
         "| controller | " + " | ".join(own + ["return"]) + " |",
         "|---" * (len(own) + 2) + "|",
@@ -155,9 +155,13 @@ def paired_comparison(board: Scoreboard) -> list[str]:
             continue
         diff = score.result.metrics[metric] - base
         diff = diff[np.isfinite(diff)]
-        half = 1.96 * diff.std(ddof=1) / np.sqrt(diff.size) if diff.size > 1 else float("nan")
+        if diff.size > 1:
+            half = 1.96 * diff.std(ddof=1) / np.sqrt(diff.size)
+            interval = f"[{diff.mean() - half:+.4f}, {diff.mean() + half:+.4f}]"
+        else:
+            interval = "— (one episode)"
         lines.append(
-            f"| {score.controller} | {diff.mean():+.4f} | [{diff.mean() - half:+.4f}, {diff.mean() + half:+.4f}] | {int((sense * diff > 1e-9).sum())} | {int((sense * diff < -1e-9).sum())} |"
+            f"| {score.controller} | {diff.mean():+.4f} | {interval} | {int((sense * diff > 1e-9).sum())} | {int((sense * diff < -1e-9).sum())} |"
         )
     return lines
 

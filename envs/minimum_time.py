@@ -87,6 +87,9 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "default": {},
     # Fuse-thesis Tab. 7: 12 m, μmax 0.27 everywhere, 3 m/s in and out.
     "tab7": {"x_final": 12.0, "v_initial": 3.0, "v_final": 3.0, "mu_default": 0.27, "patch_probability": 0.0},
+    # Fuse-thesis Tab. 4: the friction-estimation road (30 m, μmax 0.2 on 15–25 m, 0.5
+    # elsewhere); its estimation run (from rest, 1 m/s² ramp to 3 m/s) makes the prior map.
+    "tab4": {"x_final": 30.0, "v_initial": 3.0, "v_final": 3.0, "mu_default": 0.5, "friction_map": ((15.0, 25.0, 0.2),)},
     # Fuse-thesis Tab. 6: 30 m, μmax 0.2 on 20–25 m, 0.5 elsewhere, 3 m/s in and out.
     "tab6": {"x_final": 30.0, "v_initial": 3.0, "v_final": 3.0, "mu_default": 0.5, "friction_map": ((20.0, 25.0, 0.2),)},
 }
@@ -287,7 +290,7 @@ class MinimumTimeTask(LongitudinalCar):
             present = u[:, 4] < cfg["patch_probability"]
             segments[:, 0, 0] = np.where(present, start, 0.0)  # an absent patch is empty: [0, 0)
             segments[:, 0, 1] = np.where(present, start + draw(cfg["patch_length"], u[:, 6]), 0.0)
-            segments[:, 0, 2] = draw(cfg["patch_mu"], u[:, 7])
+            segments[:, 0, 2] = np.where(present, draw(cfg["patch_mu"], u[:, 7]), 0.0)
         road = road_from_segments(segments, true_default, self.lambda_p0)
         plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         # A start above the braking-limit curve cannot meet the target: start at 90 % of it.
@@ -512,6 +515,11 @@ class MinimumTimeEnv(TaskEnv):
     The preview comes from the *prior* map, never from the true one unless
     `prior_map="true"`. Speeds and acceleration carry the optional sensor noise.
 
+    Rates. Control and physics run at 500 Hz (2 ms), not DESIGN §2.2's 10 ms, for the reason
+    given in Traction-v0: the thesis' SRC gains ring or go unstable at 10 ms once a wheel
+    slides. An episode is therefore 1,000–3,000 steps long; the agents' configs discount
+    with γ = 0.999 and explore with gSDE (configs/ppo.yml).
+
     ## Rewards
 
     −dt per step (`info["reward_time"]`; on the finishing step only the part of the step
@@ -551,7 +559,7 @@ class MinimumTimeEnv(TaskEnv):
 
     | Keyword | Default | Meaning |
     |---|---|---|
-    | `scenario` | `"default"` | `"default"` (random), `"tab7"` (12 m, μ 0.27, 3 → 3 m/s), `"tab6"` (30 m, μ 0.2 on 20–25 m, 0.5 elsewhere, 3 → 3 m/s) |
+    | `scenario` | `"default"` | `"default"` (random), `"tab7"` (12 m, μ 0.27, 3 → 3 m/s), `"tab6"` (30 m, μ 0.2 on 20–25 m, 0.5 elsewhere, 3 → 3 m/s), `"tab4"` (the estimation road: 30 m, μ 0.2 on 15–25 m, 0.5 elsewhere) |
     | `vehicle`, `vehicle_params`, `drive` | FPEV2-Kanon, 4WD | preset, field overrides, `"4wd"`/`"fwd"`/`"rwd"` |
     | `x_final` | (15, 40) | finish line Xf in m, number or (lo, hi) |
     | `v_initial`, `v_final` | (1, 5), (1, 4) | start speed V0 and target Vf in m/s |

@@ -91,3 +91,18 @@ def test_settings_are_validated():
         EstimationSettings(amplitude=0.5, offset=0.5)
     with pytest.raises(ValueError, match="frequency"):
         EstimationSettings(frequency=0.0)
+
+
+def test_tool_prints_the_tab4_map(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    plot = tmp_path / "estimation.png"
+    done = subprocess.run(
+        [sys.executable, "tools/estimate_friction.py", "--plot", str(plot)], cwd=root, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    worst = float(done.stdout.split("away from the patch edges:")[1].split()[0])
+    assert worst <= 0.05 and plot.stat().st_size > 10_000
