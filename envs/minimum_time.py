@@ -334,7 +334,9 @@ class MinimumTimeTask(LongitudinalCar):
 
     def _run_estimation(self, segments: np.ndarray, mu_default: np.ndarray, x_end: np.ndarray, streams: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
         road = road_from_segments(segments, mu_default, self.lambda_p0)
-        estimate, _ = estimate_friction_map(road, self.vehicle, float(np.max(x_end)), self.estimation, *self.noise, streams=streams)
+        estimate, _ = estimate_friction_map(
+            road, self.vehicle, float(np.max(x_end)), self.estimation, *self.noise, streams=streams, lambda_p0=self.lambda_p0
+        )
         found = np.zeros((len(x_end), self.n_prior, 3))
         found[:, : estimate.segments.shape[1]] = estimate.segments
         return found, estimate.mu_default

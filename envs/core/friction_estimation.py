@@ -19,10 +19,12 @@ Estimation run (the thesis' first pass over the track). The front axle tracks th
 slip reference λ* = K1 sin(2π K2 t) + K3 (eq. 3-7; K1, K2, K3 = 0.1, 1 Hz, 0.1) with the SRC
 (`envs.core.slip_control`), sweeping the λ-μ curve from 0 to 0.2 once per period, past the
 peak at λp0 = 0.16. μmax over the road is the peak μ̂ of each sweep, assigned to the stretch
-of road around the front wheels' position when that peak was measured (segment boundaries
-half-way between consecutive sweeps' peak positions): spatial resolution ΔX = V_ref/K2
-(eq. 3-8). Placing the boundaries at the measured peaks rather than at the sweeps' start
-matters: on Tab. 6 it moves the bang-bang arrival from 4.04 to 2.99 m/s.
+of road around the front wheels' position when that peak was measured: spatial resolution
+ΔX = V_ref/K2 (eq. 3-8). Boundaries lie half-way between consecutive sweeps' peak positions,
+except at a friction edge (values differing by more than 0.05), which the μ̂ samples locate,
+read against the assumed curve shape (`_boundaries`). Where the boundaries go matters as much as the values: on
+Tab. 6, boundaries at the sweeps' starts make the bang-bang car arrive at 4.04 m/s instead of
+3 (docs/results.md).
 The speed follows V_ref (a ramp of 1 m/s² to 3 m/s, Tab. 4). [assumed] The thesis' scans do
 not say how the speed is held while the front axle sweeps its slip; here the rear axle does
 it: its torque is a PI speed loop on V_ref − V plus the feed-forward M a_ref + F_DR(V) − 2F̂_f,
@@ -44,11 +46,13 @@ from envs.core import rng
 from envs.core.presets import VehicleParams
 from envs.core.roads import RoadBatch
 from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import wheel_speed_for_slip
+from envs.core.tires import magic_formula, magic_formula_stiffness, slip_ratio, wheel_speed_for_slip
 
 FRONT, REAR = 0, 1
 #: Start of the first segment [m]: the first estimate also covers the road behind the run.
 BEHIND_START = -1000.0
+#: Shape factor C of the tire curve the estimator assumes when it locates friction edges.
+MF_SHAPE = 1.65
 
 
 @dataclass(frozen=True)
@@ -65,6 +69,7 @@ class EstimationSettings:
     speed_integral_gain: float = 5.0  # rear speed loop, integral [1/s²]
     natural_frequency: float = 15.0  # front SRC double pole [rad/s]
     min_speed: float = 1.0  # μ̂ samples below this speed are not trusted [m/s]
+    edge_threshold: float = 0.05  # peak change between sweeps that marks a friction edge
     dt: float = 0.002  # control and physics step [s]
 
     def __post_init__(self) -> None:
@@ -135,6 +140,7 @@ def estimate_friction_map(
     accel_noise_std: float = 0.0,
     streams: np.ndarray | None = None,
     record: bool = False,
+    lambda_p0: float | None = None,
 ) -> tuple[EstimatedMap, np.ndarray | None]:
     """Drive every row of `road` from standstill at X = 0 until the front axle has passed
     x_end, sweeping the front slip, and return the estimated μmax map (and the advanced
@@ -142,6 +148,7 @@ def estimate_friction_map(
 
     The car is `vehicle` with all four motors in use (the estimation pass needs the rear axle
     to hold the speed while the front one sweeps), whatever the maneuver's drive layout.
+    `lambda_p0` is the tires' assumed peak slip (default the vehicle's), used to locate edges.
     """
     s = settings
     car = vehicle.with_drive("4wd")
@@ -167,6 +174,9 @@ def estimate_friction_map(
     peak = np.full((n, n_sweeps), -np.inf)
     peak_position = np.zeros((n, n_sweeps))  # front-axle position where the sweep peaked
     slow = np.zeros((n, n_sweeps), dtype=bool)  # a sweep with any sample below min_speed
+    sample_mu = np.zeros((n_steps, n), dtype=np.float32)  # μ̂ and where it was measured
+    sample_position = np.zeros((n_steps, n), dtype=np.float32)
+    sample_slip = np.zeros((n_steps, n), dtype=np.float32)  # from the measured speeds
     traces: dict[str, list[np.ndarray]] = {}
     for k in range(n_steps):  # loop over time, not environments
         t = k * s.dt
@@ -206,6 +216,9 @@ def estimate_friction_map(
         peak[:, sweep] = np.where(higher, mu_estimate, peak[:, sweep])
         peak_position[:, sweep] = np.where(higher, state.position + v.axle_offset[FRONT], peak_position[:, sweep])
         slow[:, sweep] |= speed_measured < s.min_speed
+        sample_mu[k] = mu_estimate
+        sample_position[k] = state.position + v.axle_offset[FRONT]
+        sample_slip[k] = slip_ratio(wheel_measured[:, FRONT], speed_measured)
         if record:
             for key, value in (
                 ("time", np.full(n, t + s.dt)),
@@ -217,14 +230,20 @@ def estimate_friction_map(
             ):
                 traces.setdefault(key, []).append(value)
     run_end = state.position + v.axle_offset[FRONT]
-    estimated = _segments(peak_position, run_end, np.where(slow, -np.inf, peak))
+    sweep_of_sample = (np.arange(n_steps) * s.dt * s.frequency).astype(np.int64)
+    # The curve shape the estimator assumes (the car's nominal tire: Magic Formula, peak at λp0).
+    b = magic_formula_stiffness(vehicle.lambda_p0 if lambda_p0 is None else lambda_p0)
+    shape = magic_formula(np.maximum(sample_slip, 0.0), 1.0, b, MF_SHAPE, 0.0)[0]
+    samples = (sample_position, sample_mu, shape, sweep_of_sample)
+    estimated = _segments(peak_position, run_end, np.where(slow, -np.inf, peak), samples, s.edge_threshold)
     return EstimatedMap(*estimated, {k: np.stack(val) for k, val in traces.items()}), streams
 
 
-def _segments(peak_position: np.ndarray, run_end: np.ndarray, peak: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Contiguous segments, one per sweep, with boundaries half-way between the positions where
-    consecutive sweeps measured their peaks; untrusted sweeps take the previous trusted value
-    (the first trusted one before it)."""
+def _segments(
+    peak_position: np.ndarray, run_end: np.ndarray, peak: np.ndarray, samples: tuple[np.ndarray, np.ndarray, np.ndarray], threshold: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Contiguous segments, one per sweep; untrusted sweeps take the previous trusted value
+    (the first trusted one before it). Boundaries: see `_boundaries`."""
     trusted = np.isfinite(peak)
     n, n_sweeps = peak.shape
     columns = np.arange(n_sweeps)
@@ -233,7 +252,51 @@ def _segments(peak_position: np.ndarray, run_end: np.ndarray, peak: np.ndarray) 
     source = np.where(last >= 0, last, first[:, None])
     rows = np.arange(n)[:, None]
     mu = np.where(trusted.any(axis=1, keepdims=True), peak[rows, source], np.nan)
-    middle = 0.5 * (peak_position[:, :-1] + peak_position[:, 1:])
-    start = np.concatenate([np.full((n, 1), BEHIND_START), middle], axis=1)
-    end = np.concatenate([middle, run_end[:, None]], axis=1)
+    # A sweep that straddles an edge peaks somewhere between its neighbours: its peak was
+    # measured on the higher-friction side but away from the peak slip, so it under-estimates
+    # that side; it takes the higher neighbour's value, and the edge is located by its samples.
+    before, after, middle = mu[:, :-2], mu[:, 2:], mu[:, 1:-1]
+    low, high = np.minimum(before, after), np.maximum(before, after)
+    mixed = (high - low > threshold) & (middle > low + 0.5 * threshold) & (middle < high - 0.5 * threshold)
+    mu[:, 1:-1] = np.where(mixed, high, middle)
+    boundary = _boundaries(peak_position, mu, trusted, samples, threshold)
+    start = np.concatenate([np.full((n, 1), BEHIND_START), boundary], axis=1)
+    end = np.concatenate([boundary, run_end[:, None]], axis=1)
     return np.stack([start, end, mu], axis=2), mu[:, -1], trusted
+
+
+def _boundaries(
+    peak_position: np.ndarray, mu: np.ndarray, trusted: np.ndarray, samples: tuple[np.ndarray, ...], threshold: float
+) -> np.ndarray:
+    """Boundary between consecutive sweeps s, s+1 (N, S−1).
+
+    By default half-way between the positions where the two sweeps measured their peaks. Where
+    their values μ_a, μ_b differ by more than `threshold` the road changed in between, and the
+    samples around the two sweeps locate the change. A sample at measured slip λ would read
+    μ̂ ≈ μ_a·f(λ) on one side and μ_b·f(λ) on the other, f the assumed curve shape (peak 1 at
+    λp0); where the two differ by more than `threshold` the sample tells its side (the nearer
+    one). The boundary goes half-way between the first sample of the other side after sweep s's
+    peak and the last sample of the first side before it.
+    """
+    positions, values, shape, sweep_of_sample = samples
+    boundary = 0.5 * (peak_position[:, :-1] + peak_position[:, 1:])
+    for s in range(mu.shape[1] - 1):  # loop over sweeps, not environments
+        mu_a, mu_b = mu[:, s], mu[:, s + 1]
+        changed = trusted[:, s] & trusted[:, s + 1] & (np.abs(mu_a - mu_b) > threshold)
+        if not changed.any():
+            continue
+        # Sweeps s−1 … s+2: the useful phase of a sweep straddling the edge may have passed
+        # before the edge, so the evidence for the other side can come one sweep later.
+        window = slice(*np.searchsorted(sweep_of_sample, [max(s - 1, 0), s + 3]))
+        x, f, value = positions[window], shape[window], values[window]
+        useful = np.abs(mu_a - mu_b) * f > threshold
+        first_side = np.abs(value - mu_a * f) < np.abs(value - mu_b * f)
+        # The first transition after sweep s's peak (a sample on its side): a later edge in
+        # the window must not count.
+        after_peak = x > peak_position[:, s]
+        first_other = np.min(np.where(useful & ~first_side & after_peak, x, np.inf), axis=0)
+        last_first = np.max(np.where(useful & first_side & (x < first_other), x, -np.inf), axis=0)
+        found = changed & np.isfinite(last_first) & np.isfinite(first_other)
+        located = 0.5 * (np.where(found, last_first, 0.0) + np.where(found, first_other, 0.0))
+        boundary[:, s] = np.where(found, located, boundary[:, s])
+    return np.maximum.accumulate(boundary, axis=1)  # keep the segments ordered
