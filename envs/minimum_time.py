@@ -569,7 +569,7 @@ class MinimumTimeEnv(TaskEnv):
     | `friction_map` | `None` | fixed patches `[(x_start, x_end, mu_max), …]` (replaces the random patch) |
     | `patch_probability`, `patch_mu`, `patch_start`, `patch_length` | 0.7, (0.15, 0.3), (5, 30), (3, 10) | the random patch |
     | `lambda_p0` | car's (0.16) | peak slip of the tire curves |
-    | `prior_map` | `"estimated"` | `"estimated"` (estimation run, DESIGN §2.3), `"true"`, `"uniform"` (μ = `prior_mu` everywhere) or an explicit map over `prior_mu` |
+    | `prior_map` | `"estimated"` | `"estimated"` (estimation run, DESIGN §2.3), `"true"`, `"uniform"` (μ = `prior_mu` everywhere) or an explicit map `[(x_start, x_end, mu_max), …]` over `prior_mu` (e.g. the rows of `info["prior_map"]` or of `envs.core.friction_estimation.estimate_friction_map`) |
     | `prior_mu` | 0.5 | μmax of the uniform or explicit prior elsewhere |
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz |
     | `time_limit_factor` | 2.0 | truncation after this multiple of the oracle time (+1 s) |

@@ -252,3 +252,13 @@ def test_pool_size_only_batches_work():
         sequences.append(np.stack(starts))
     np.testing.assert_array_equal(sequences[0], sequences[1])
     assert MinimumTimeVectorEnv(num_envs=1024, prior_map="true").task.pool_size == 1
+
+
+def test_an_estimator_map_can_be_given_as_an_explicit_prior():
+    """prior_map accepts the estimator's own output: same preview as prior_map="estimated"."""
+    estimated = MinimumTimeEnv(scenario="tab6")
+    obs, info = estimated.reset(seed=0)
+    rows = [tuple(row) for row in info["prior_map"] if row[0] < row[1]]
+    explicit = MinimumTimeEnv(scenario="tab6", prior_map=rows, prior_mu=info["prior_mu_default"])
+    obs_explicit, _ = explicit.reset(seed=0)
+    np.testing.assert_array_equal(obs_explicit, obs)
