@@ -10,13 +10,14 @@ The env runs as one native batched vector env behind an SB3 VecEnv adapter. A ru
 LOG/<algo>/<env>_<k>/ receives config.yml (the resolved configuration), model.zip and
 vecnormalize.pkl (final), best_model.zip and best_vecnormalize.pkl (best periodic evaluation),
 TensorBoard logs (when tensorboard is installed) and the final scoreboard. Every file is
-written atomically; Ctrl-C saves a checkpoint that --resume continues.
+written atomically; Ctrl-C or SIGTERM saves a checkpoint that --resume continues.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import signal
 import sys
 import time
 from pathlib import Path
@@ -162,6 +163,19 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
     return EvalCallback()
 
 
+def interrupt_on_signals() -> dict[int, Any]:
+    """Ctrl-C (SIGINT) and SIGTERM (schedulers, `kill`) both end training with a checkpoint.
+
+    Python only raises KeyboardInterrupt on SIGINT if SIGINT was not ignored when it started,
+    and a job started in the background of a non-interactive shell has it ignored: install the
+    handler explicitly. Returns the previous handlers."""
+
+    def stop(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    return {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+
 def time_budget_callback(seconds: float) -> Any:
     """Stops training once `seconds` of wall-clock time have passed (checked every step)."""
     from stable_baselines3.common.callbacks import BaseCallback
@@ -208,6 +222,7 @@ def train(
     if time_budget is not None:
         callbacks.append(time_budget_callback(time_budget))
     started, start_steps = time.perf_counter(), model.num_timesteps
+    previous = interrupt_on_signals()
     try:
         if remaining > 0:
             model.learn(remaining, callback=callbacks, progress_bar=progress, reset_num_timesteps=not resume, tb_log_name="run")
@@ -215,6 +230,9 @@ def train(
         save_agent(model, venv, run_dir)
         print(f"\ninterrupted at {model.num_timesteps} timesteps; checkpoint saved, continue with: python train.py --resume {run_dir}")
         raise SystemExit(130)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     elapsed = time.perf_counter() - started
     save_agent(model, venv, run_dir)
     print(f"trained {run['algo']} on {run['env']}: {model.num_timesteps} timesteps in {elapsed:.0f} s ({(model.num_timesteps - start_steps) / max(elapsed, 1e-9):.0f} steps/s) → {run_dir}")

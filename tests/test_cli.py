@@ -103,7 +103,8 @@ def test_cli_errors_are_one_line_and_write_nothing(tmp_path, args, message):
     assert not out.exists()
 
 
-def test_ctrl_c_saves_a_checkpoint(tmp_path):
+@pytest.mark.parametrize("signal_name", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_or_sigterm_saves_a_checkpoint(tmp_path, signal_name):
     import signal
     import time
 
@@ -111,13 +112,15 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "train.py", "-n", "10000000", "--n-envs", "8", "--eval-freq", "0", "-f", str(logs), *TINY],
         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        # As a background job of a non-interactive shell: SIGINT ignored at start.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
     )
     run = logs / "ppo" / "chassis_Traction-v0_1"
     deadline = time.time() + 120
     while not (run / "config.yml").exists() and time.time() < deadline:
         time.sleep(0.2)
     time.sleep(3.0)  # let it train a little
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(getattr(signal, signal_name))
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "checkpoint saved" in out
