@@ -32,7 +32,7 @@ EPISODE_DRAWS = 9
 #: computed in one batched call (a run costs ~7,000 steps of fixed overhead whatever the batch
 #: size). The pool shrinks with the number of rows so one refill stays near BATCH_EPISODES.
 POOL_SIZE = 16
-BATCH_EPISODES = 1024
+BATCH_EPISODES = 2048
 #: Speed drop after the peak that marks a switch to braking [m/s].
 SWITCH_DROP = 0.1
 #: Estimation runs extend this far past the finish line [m].
@@ -209,7 +209,9 @@ class MinimumTimeTask(LongitudinalCar):
         self.max_steps = np.ones(n, dtype=np.int64)
         self.episode_streams = rng.seed_states(np.arange(n))
         self.noise_streams = rng.seed_states(np.arange(n))
-        self.pool_size = int(np.clip(BATCH_EPISODES // n, 1, POOL_SIZE))
+        # At least two per row: with one, a row finishing early triggers a refill for itself
+        # alone, and a run's fixed cost (~2 s) would be paid per episode.
+        self.pool_size = int(np.clip(BATCH_EPISODES // n, 2, POOL_SIZE))
         self.pools: list[list[dict[str, np.ndarray]]] = [[] for _ in range(n)]
         # Per row: the seed's stream state and the episodes generated since (None once more
         # than a pool), for replaying a reseed with the same seed.
@@ -333,13 +335,18 @@ class MinimumTimeTask(LongitudinalCar):
         return self._run_estimation(segments, mu_default, x_end, streams)
 
     def _run_estimation(self, segments: np.ndarray, mu_default: np.ndarray, x_end: np.ndarray, streams: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        road = road_from_segments(segments, mu_default, self.lambda_p0)
-        estimate, _ = estimate_friction_map(
-            road, self.vehicle, float(np.max(x_end)), self.estimation, *self.noise, streams=streams, lambda_p0=self.lambda_p0
-        )
+        """Estimation runs in chunks of at most BATCH_EPISODES roads (a run keeps its samples)."""
         found = np.zeros((len(x_end), self.n_prior, 3))
-        found[:, : estimate.segments.shape[1]] = estimate.segments
-        return found, estimate.mu_default
+        default = np.zeros(len(x_end))
+        for chunk in np.array_split(np.arange(len(x_end)), -(-len(x_end) // BATCH_EPISODES)):
+            road = road_from_segments(segments[chunk], mu_default[chunk], self.lambda_p0)
+            estimate, _ = estimate_friction_map(
+                road, self.vehicle, float(np.max(x_end)), self.estimation, *self.noise,
+                streams=None if streams is None else streams[chunk], lambda_p0=self.lambda_p0,
+            )
+            found[chunk, : estimate.segments.shape[1]] = estimate.segments
+            default[chunk] = estimate.mu_default
+        return found, default
 
     # ---------------------------------------------------------------- reset
     def reset(self, index: np.ndarray) -> None:
@@ -580,7 +587,7 @@ class MinimumTimeEnv(TaskEnv):
 
     Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
 
-    Episodes are generated ahead, up to 16 per row and about 1,024 per batch (one batched
+    Episodes are generated ahead, 2 to 16 per row and about 2,048 per batch (one batched
     estimation run and oracle for all of them); a fixed noise-free road (`tab6`, `tab7`) is
     estimated once per process. This only batches work: row i's episodes come from its own
     stream in order, and each one's map and oracle depend on its own road only.

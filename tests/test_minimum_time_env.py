@@ -251,7 +251,7 @@ def test_pool_size_only_batches_work():
             vec.task.reset(np.arange(2))
         sequences.append(np.stack(starts))
     np.testing.assert_array_equal(sequences[0], sequences[1])
-    assert MinimumTimeVectorEnv(num_envs=1024, prior_map="true").task.pool_size == 1
+    assert MinimumTimeVectorEnv(num_envs=1024, prior_map="true").task.pool_size == 2
 
 
 def test_an_estimator_map_can_be_given_as_an_explicit_prior():
