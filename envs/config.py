@@ -81,13 +81,34 @@ def speed_window(key: str, value: Any) -> Any:
     return (float(value[0]), float(value[1]))
 
 
+def interval_map(third: Callable[[str, Any, Any], Any], third_name: str) -> Validator:
+    """None or a list of (x_start, x_end, X) road intervals with x_start < x_end; X is
+    checked and converted by third(key, whole_value, X) (a surface, a μmax…)."""
+
+    def check(key: str, value: Any) -> Any:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)):
+            _fail(key, value, f"a list of (x_start, x_end, {third_name})")
+        entries = []
+        for entry in value:
+            ok = isinstance(entry, (list, tuple)) and len(entry) == 3 and all(_is_number(x) for x in entry[:2])
+            if not ok or not entry[0] < entry[1]:
+                _fail(key, value, f"entries (x_start, x_end, {third_name}) with x_start < x_end")
+            entries.append((float(entry[0]), float(entry[1]), third(key, value, entry[2])))
+        return tuple(entries)
+
+    return check
+
+
 def _vehicle_params(key: str, value: Any) -> Any:
     if value is not None and not isinstance(value, dict):
         _fail(key, value, "None or a dict of VehicleParams fields")
     return value
 
 
-#: Validators of the car keywords every longitudinal env shares.
+#: Defaults and validators of the car keywords every longitudinal env shares.
+VEHICLE_DEFAULTS: dict[str, Any] = {"vehicle": "fpev2_kanon", "vehicle_params": None, "drive": None}
 VEHICLE_VALIDATORS: dict[str, Validator] = {
     "vehicle": choice(("fpev2_kanon", "e_runner")),
     "vehicle_params": _vehicle_params,

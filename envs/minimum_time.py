@@ -10,7 +10,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import LongitudinalCar, draw
-from envs.config import VEHICLE_VALIDATORS, check_rates, choice, number, number_or_range, optional, resolve_config
+from envs.config import VEHICLE_DEFAULTS, VEHICLE_VALIDATORS, check_rates, choice, interval_map, number, number_or_range, optional, resolve_config
 from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
@@ -56,9 +56,7 @@ def default_config() -> dict[str, Any]:
     """Every keyword of MinimumTime-v0 with its default (the `default` scenario)."""
     return {
         "scenario": "default",
-        "vehicle": "fpev2_kanon",
-        "vehicle_params": None,
-        "drive": None,
+        **VEHICLE_DEFAULTS,
         "x_final": (15.0, 40.0),
         "v_initial": (1.0, 5.0),
         "v_final": (1.0, 4.0),
@@ -95,19 +93,13 @@ SCENARIOS: dict[str, dict[str, Any]] = {
 }
 
 
-def _mu_map(key: str, value: Any) -> Any:
-    if value is None:
-        return None
-    if not isinstance(value, (list, tuple)):
-        raise ValueError(f"{key}={value!r} is invalid: expected a list of (x_start, x_end, mu_max)")
-    entries = []
-    for entry in value:
-        ok = isinstance(entry, (list, tuple)) and len(entry) == 3
-        ok = ok and all(isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in entry)
-        if not ok or not entry[0] < entry[1] or not 0.0 < entry[2] <= 2.0:
-            raise ValueError(f"{key}={value!r} is invalid: each entry must be (x_start, x_end, mu_max) with x_start < x_end and 0 < mu_max <= 2")
-        entries.append((float(entry[0]), float(entry[1]), float(entry[2])))
-    return tuple(entries)
+def _mu(key: str, value: Any, item: Any) -> float:
+    if not (isinstance(item, (int, float)) and not isinstance(item, bool) and 0.0 < item <= 2.0):
+        raise ValueError(f"{key}={value!r} is invalid: mu_max {item!r} must be a number in (0, 2]")
+    return float(item)
+
+
+_mu_map = interval_map(_mu, "mu_max")
 
 
 def _prior(key: str, value: Any) -> Any:

@@ -10,7 +10,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import LongitudinalCar, draw
-from envs.config import VEHICLE_VALIDATORS, check_rates, choice, number, number_or_range, resolve_config, speed_window
+from envs.config import VEHICLE_DEFAULTS, VEHICLE_VALIDATORS, check_rates, choice, interval_map, number, number_or_range, resolve_config, speed_window
 from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.roads import SLIP_PEAK, SURFACES, RoadBatch, Surface, resolve_surface, surface_at
@@ -44,9 +44,7 @@ def default_config() -> dict[str, Any]:
     """Every keyword of Traction-v0 with its default (the `default` scenario)."""
     return {
         "scenario": "default",
-        "vehicle": "fpev2_kanon",
-        "vehicle_params": None,
-        "drive": None,
+        **VEHICLE_DEFAULTS,
         "surface": DEFAULT_SURFACES,
         "surface_weights": DEFAULT_SURFACE_WEIGHTS,
         "friction_map": None,
@@ -125,22 +123,11 @@ def _weights(key: str, value: Any) -> Any:
     return tuple(float(w) for w in value)
 
 
-def _friction_map(key: str, value: Any) -> Any:
-    if value is None:
-        return None
-    if not isinstance(value, (list, tuple)):
-        raise ValueError(f"{key}={value!r} is invalid: expected a list of (x_start, x_end, surface_or_mu)")
-    patches = []
-    for entry in value:
-        ok = isinstance(entry, (list, tuple)) and len(entry) == 3
-        ok = ok and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in entry[:2])
-        if not ok or not entry[0] < entry[1]:
-            raise ValueError(f"{key}={value!r} is invalid: each entry must be (x_start, x_end, surface_or_mu) with x_start < x_end")
-        if isinstance(entry[2], (list, tuple)):
-            raise ValueError(f"{key}={value!r} is invalid: each patch has one surface name or mu_max, got {entry[2]!r}")
-        _surface_list(key, entry[2])
-        patches.append((float(entry[0]), float(entry[1]), entry[2]))
-    return tuple(patches)
+def _patch_surface(key: str, value: Any, item: Any) -> Any:
+    if isinstance(item, (list, tuple)):
+        raise ValueError(f"{key}={value!r} is invalid: each patch has one surface name or mu_max, got {item!r}")
+    _surface_list(key, item)
+    return item
 
 
 VALIDATORS = {
@@ -148,7 +135,7 @@ VALIDATORS = {
     **VEHICLE_VALIDATORS,
     "surface": _surface_list,
     "surface_weights": _weights,
-    "friction_map": _friction_map,
+    "friction_map": interval_map(_patch_surface, "surface_or_mu"),
     "patch_probability": number(0.0, 1.0),
     "patch_surfaces": _surface_list,
     "patch_start": number_or_range(0.0, 1000.0),
