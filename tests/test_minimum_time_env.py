@@ -195,14 +195,17 @@ def test_nan_actions_raise_and_out_of_range_actions_are_clipped():
     mass=st.sampled_from([300.0, 847.0, 3000.0]),
     mu=st.sampled_from([0.05, 0.3, 1.5]),
     lambda_p0=st.sampled_from([0.02, 0.16, 0.5]),
+    vehicle=st.sampled_from(["fpev2_kanon", "e_runner"]),
 )
-def test_no_nan_for_bounded_action_sequences_at_parameter_edges(actions, mass, mu, lambda_p0):
+def test_no_nan_for_bounded_action_sequences_at_parameter_edges(actions, mass, mu, lambda_p0, vehicle):
     env = MinimumTimeEnv(
-        scenario="tab7", prior_map="true", mu_default=mu, lambda_p0=lambda_p0, vehicle_params={"mass": mass}, x_final=3.0, v_initial=0.5, v_final=0.5
+        scenario="tab7", prior_map="true", mu_default=mu, lambda_p0=lambda_p0, vehicle=vehicle, vehicle_params={"mass": mass},
+        x_final=3.0, v_initial=0.5, v_final=0.5,
     )
+    size = env.action_space.shape[0]  # E-Runner: front-wheel drive, one action
     obs, _ = env.reset(seed=1)
     for k in range(600):
-        obs, reward, terminated, truncated, info = env.step(np.array(actions[k % len(actions)]))
+        obs, reward, terminated, truncated, info = env.step(np.array(actions[k % len(actions)])[:size])
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
         assert np.all(np.isfinite(env.unwrapped.task.state.wheel_speed))
         if terminated or truncated:
