@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from envs.core.friction_estimation import EstimationSettings, estimate_friction_map  # noqa: E402
 from envs.core.roads import map_mu_max, road_from_segments  # noqa: E402
-from envs.minimum_time import make_config  # noqa: E402
+from envs.minimum_time import ESTIMATION_MARGIN, make_config  # noqa: E402
 from envs.config import build_vehicle  # noqa: E402
 
 
@@ -34,7 +34,7 @@ def main() -> int:
     road = road_from_segments(patches, np.array([config["mu_default"][0]]), vehicle.lambda_p0)
     x_final = config["x_final"][0]
     settings = EstimationSettings()
-    estimate, _ = estimate_friction_map(road, vehicle, x_final + 1.0 + vehicle.l_front, settings, record=True)
+    estimate, _ = estimate_friction_map(road, vehicle, x_final + ESTIMATION_MARGIN + vehicle.l_front, settings, record=True)
     print(f"{args.scenario}: {x_final:g} m, ΔX = V_ref/K2 = {settings.resolution:g} m")
     print("| x_start [m] | x_end [m] | μ̂max | true μmax at the centre |\n|---|---|---|---|")
     for (start, end, mu), trusted in zip(estimate.segments[0], estimate.trusted[0]):
