@@ -7,6 +7,7 @@ from typing import Any
 from baselines.bang_bang import BangBang, BangBangEstimated, BangBangTrueMap, BangBangUniform
 from baselines.base import Controller
 from baselines.slip_control import FullThrottle, SlipRatioControl, SlipRatioControlOracle
+from baselines.tire_workload import FixedSlip, LambdaMethod, OptimalPair
 
 #: Baselines per env id: name → class built as cls(vector_env). A class may set
 #: `env_overrides` (env keywords it needs, e.g. the prior map of a two-phase method: the
@@ -23,6 +24,11 @@ BASELINES: dict[str, dict[str, type]] = {
         "bang_bang_uniform": BangBangUniform,
         "bang_bang_true_map": BangBangTrueMap,
         "bang_bang": BangBang,
+    },
+    "chassis/TireWorkload-v0": {
+        "lambda_method": LambdaMethod,
+        "fixed_slip": FixedSlip,
+        "optimal_pair": OptimalPair,
     },
 }
 

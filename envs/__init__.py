@@ -9,6 +9,7 @@ from gymnasium.envs.registration import register, registry
 ENVIRONMENTS = {
     "chassis/Traction-v0": ("envs.traction:TractionEnv", "envs.traction:TractionVectorEnv"),
     "chassis/MinimumTime-v0": ("envs.minimum_time:MinimumTimeEnv", "envs.minimum_time:MinimumTimeVectorEnv"),
+    "chassis/TireWorkload-v0": ("envs.tire_workload:TireWorkloadEnv", "envs.tire_workload:TireWorkloadVectorEnv"),
 }
 
 for _env_id, (_entry, _vector_entry) in ENVIRONMENTS.items():

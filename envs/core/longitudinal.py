@@ -14,18 +14,14 @@ Equations (per wheel j):
     T: first-order lag τ towards the command, |T| ≤ T_max, |T ω| ≤ P_max, fading to 0 motoring
     torque over the last 5 % below the motor's maximum speed.
 
-Integration. The wheel mode is stiff at low speed (time constant J V / (r² N dμ/dλ) ≈ 0.5 ms
-per m/s on asphalt). The wheel is therefore integrated semi-implicitly: the tire force is
-linearised in the wheel speed (only its stabilising, non-negative slope), which is
-unconditionally stable for that mode and exact at equilibrium, so substeps of several ms are
-accurate (the default 2 ms step against a 0.04 ms reference in tests/test_longitudinal.py). The motor lag is
-integrated exactly for a piecewise-constant command. The load transfer's algebraic loop
-(N depends on F_all, which depends on N) is solved in closed form each substep.
+Integration: the wheel and motor updates of `envs.core.wheel` (semi-implicit wheel, exact motor
+lag), accurate at the default 2 ms step against a 0.04 ms reference (tests/test_longitudinal.py).
+The load transfer's algebraic loop (N depends on F_all, which depends on N) is solved in closed
+form each substep.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,6 +29,7 @@ import numpy as np
 from envs.core.presets import VehicleParams
 from envs.core.roads import MU_MAX, SLIP_PEAK, RoadBatch, friction_coefficient, surface_at
 from envs.core.tires import slip_ratio_and_slope
+from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
 
 GRAVITY = 9.81
 WHEELS_PER_AXLE = 2.0
@@ -58,7 +55,6 @@ class VehicleArrays:
     drag: tuple[float, float, float]
     downforce_coeff: float
     wheel_mass: np.ndarray  # (2,) J / r², the wheel's inertia as a mass at the contact patch
-    inv_wheel_mass: np.ndarray  # (2,)
     inv_radius: float
     inv_mass: float
     fade_gain: np.ndarray  # (2,) 1 / (SPEED_FADE · ω_max)
@@ -81,7 +77,6 @@ class VehicleArrays:
             drag=(p.drag_a, p.drag_b, p.drag_c),
             downforce_coeff=p.downforce_coeff,
             wheel_mass=np.asarray(p.wheel_inertia, dtype=np.float64) / p.wheel_radius**2,
-            inv_wheel_mass=p.wheel_radius**2 / np.asarray(p.wheel_inertia, dtype=np.float64),
             inv_radius=1.0 / p.wheel_radius,
             inv_mass=1.0 / p.mass,
             fade_gain=1.0 / (SPEED_FADE * np.asarray(p.motor_speed_max, dtype=np.float64)),
@@ -177,9 +172,7 @@ def step(
 
     The command is clipped to the motor limits at every substep. Updates `state` in place.
     """
-    lag = math.exp(-dt / v.time_constant)
-    # Mean of the exponential response over a substep: the torque the wheel integrates.
-    lag_mean = v.time_constant / dt * (1.0 - lag)
+    lag, lag_mean = lag_factors(dt, v.time_constant)
     speed_start = state.speed
     for _ in range(n_substeps):
         surface = surface_at(road, state.position[:, None] + v.axle_offset)
@@ -192,19 +185,11 @@ def step(
 
         limit = motor_torque_limit(state.wheel_speed, v)
         target = np.minimum(np.maximum(torque_command, -limit), limit)
-        gap = state.motor_torque - target
-        torque_mean = target + gap * lag_mean
-        state.motor_torque = target + gap * lag
-
-        # ∂F/∂V_w, only its stabilising (non-negative) part enters the implicit update.
+        state.motor_torque, torque_mean = lagged_torque(state.motor_torque, target, lag, lag_mean)
         stiffness = np.maximum(load * dmu * dslip, 0.0)
-        drive = torque_mean * v.inv_radius
-        wheel_change = dt * (drive - force) / (v.wheel_mass + dt * stiffness)
-        # The linearised end force must not pass the curve's peak (a step across the knee of
-        # a steep curve would extrapolate the tangent); where capped, the wheel sees the cap.
-        grip = surface[..., MU_MAX] * load
-        force_end = np.minimum(np.maximum(force + stiffness * wheel_change, -grip), grip)
-        wheel_change = dt * (drive - force_end) * v.inv_wheel_mass
+        wheel_change, force_end = implicit_wheel_change(
+            torque_mean * v.inv_radius, force, stiffness, v.wheel_mass, dt, surface[..., MU_MAX] * load
+        )
         state.wheel_speed = state.wheel_speed + wheel_change * v.inv_radius
         state.speed = speed + dt * v.inv_mass * (WHEELS_PER_AXLE * np.add.reduce(force_end, axis=1) - resistance)
         state.position = state.position + dt * state.speed

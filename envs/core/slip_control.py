@@ -21,16 +21,21 @@ import numpy as np
 from envs.core.presets import VehicleParams
 
 
+def pole_placement_gains(nominal_inertia: np.ndarray, radius: float, natural_frequency: float, damping: float) -> tuple[np.ndarray, np.ndarray]:
+    """(K_p, K_i) = (2 ζ ω_n J_n / r, ω_n² J_n / r): a double pole at ω_n on (J_n/r) dV_w/dt = T/r."""
+    if natural_frequency <= 0 or damping <= 0:
+        raise ValueError(f"natural_frequency={natural_frequency} and damping={damping} must be positive")
+    return 2.0 * damping * natural_frequency * nominal_inertia / radius, natural_frequency**2 * nominal_inertia / radius
+
+
 def src_gains(
     vehicle: VehicleParams, axles: np.ndarray, slip_target: np.ndarray | float, natural_frequency: float, damping: float, driven_wheels: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """(K_p, K_i) per axle in `axles` [N m per m/s, N m per m] for a double pole at ω_n."""
-    if natural_frequency <= 0 or damping <= 0:
-        raise ValueError(f"natural_frequency={natural_frequency} and damping={damping} must be positive")
     radius = vehicle.wheel_radius
     wheel_inertia = np.asarray(vehicle.wheel_inertia)[axles]
     nominal_inertia = wheel_inertia + vehicle.mass / driven_wheels * radius**2 * (1.0 - np.abs(slip_target))
-    return 2.0 * damping * natural_frequency * nominal_inertia / radius, natural_frequency**2 * nominal_inertia / radius
+    return pole_placement_gains(nominal_inertia, radius, natural_frequency, damping)
 
 
 def pi_torque(

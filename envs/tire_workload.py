@@ -1,0 +1,492 @@
+"""chassis/TireWorkload-v0: one wheel's slip ratio and slip angle for a wanted force direction."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.car import draw
+from envs.config import choice, number, number_or_range, resolve_config
+from envs.core import rng
+from envs.core.combined_slip import TIRE_MODELS, TireParams, best_slip_for_angle, best_slip_pair, direction_constrained_workload, workload
+from envs.core.tire_rig import RigParams, RigState, rig_step, steering_path
+from envs.core.tires import slip_ratio
+
+#: Observation scales: speeds [m/s] and normal load [N].
+SPEED_SCALE = 20.0
+LOAD_SCALE = 5000.0
+#: Uniform draws per reset and environment (always the same count, so streams stay aligned).
+RESET_DRAWS = 9
+#: Slip angles at which the slip_angle task's oracle is solved per episode (then interpolated).
+ORACLE_NODES = 33
+#: Penalty weight on a longitudinal force pointing the wrong way in the slip_angle task.
+WRONG_WAY_WEIGHT = 2.0
+METRICS = (
+    "workload",
+    "directed_workload",
+    "direction_error_deg",
+    "peak_abs_slip",
+    "mean_fx",
+    "mean_fy",
+    "oracle_workload",
+    "oracle_directed_workload",
+    "limit_ratio",
+)
+
+
+def default_config() -> dict[str, Any]:
+    """Every keyword of TireWorkload-v0 with its default (the `default` scenario)."""
+    rig = RigParams()
+    return {
+        "scenario": "default",
+        "task": "direction",
+        "tire_model": "magic_formula",
+        "theta_deg": (0.0, 180.0),
+        "direction": "random",
+        "slip_angle_peak": (0.03, 0.25),
+        "speed": (5.0, 20.0),
+        "normal_load": (1500.0, 3500.0),
+        "mu_max": (0.3, 1.0),
+        "lambda_p0": 0.16,
+        "phi": 0.8,
+        "wheel_radius": rig.radius,
+        "wheel_inertia": rig.inertia,
+        "torque_max": rig.torque_max,
+        "motor_time_constant": rig.time_constant,
+        "steer_rate_max": rig.steer_rate_max,
+        "slip_angle_max": rig.slip_angle_max,
+        "duration": 1.0,
+        "settle_time": 0.3,
+        "policy_frequency": 500,
+        "simulation_frequency": 500,
+        "speed_noise_std": 0.0,
+        "slip_angle_noise_std": 0.0,
+    }
+
+
+#: Fuse-thesis Tab. 9: the λ-Method simulations' wheel (V 10 m/s, N 2500 N, μmax 1.0, λp0 0.16).
+TAB9 = {"speed": 10.0, "normal_load": 2500.0, "mu_max": 1.0, "lambda_p0": 0.16, "phi": 0.8}
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "default": {},
+    "tab9": dict(TAB9),
+    # The cornering experiments (Fig. 41–43): α follows a corner's profile, torque only.
+    "cornering": {**TAB9, "task": "slip_angle", "slip_angle_peak": (0.03, 0.25)},
+}
+
+VALIDATORS = {
+    "scenario": choice(tuple(SCENARIOS)),
+    "task": choice(("direction", "slip_angle")),
+    "tire_model": choice(TIRE_MODELS),
+    "theta_deg": number_or_range(0.0, 180.0),
+    "direction": choice(("traction", "braking", "random")),
+    "slip_angle_peak": number_or_range(0.0, 1.0),
+    "speed": number_or_range(0.5, 60.0),
+    "normal_load": number_or_range(100.0, 20000.0),
+    "mu_max": number_or_range(0.05, 2.0),
+    "lambda_p0": number_or_range(0.02, 0.5),
+    "phi": number_or_range(0.2, 2.0),
+    "wheel_radius": number(0.05, 2.0),
+    "wheel_inertia": number(0.01, 100.0),
+    "torque_max": number(1.0, 1e5),
+    "motor_time_constant": number(1e-4, 1.0),
+    "steer_rate_max": number(0.01, 100.0),
+    "slip_angle_max": number(0.01, 1.0),
+    "duration": number(0.01, 60.0),
+    "settle_time": number(0.0, 60.0),
+    "policy_frequency": number(1, 10000, integer=True),
+    "simulation_frequency": number(1, 100000, integer=True),
+    "speed_noise_std": number(0.0, 10.0),
+    "slip_angle_noise_std": number(0.0, 1.0),
+}
+
+
+def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """Validated configuration of TireWorkload-v0 (defaults ← scenario ← kwargs)."""
+    config = resolve_config("TireWorkload-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+    if config["simulation_frequency"] % config["policy_frequency"]:
+        raise ValueError(
+            f"TireWorkload-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of policy_frequency={config['policy_frequency']}"
+        )
+    steps = round(config["duration"] * config["policy_frequency"])
+    if round(config["settle_time"] * config["policy_frequency"]) >= steps:
+        raise ValueError(f"TireWorkload-v0: settle_time={config['settle_time']} is invalid: it must be shorter than duration={config['duration']} by one control period")
+    if config["slip_angle_peak"][1] > config["slip_angle_max"]:
+        raise ValueError(f"TireWorkload-v0: slip_angle_peak={config['slip_angle_peak']} is invalid: it must not exceed slip_angle_max={config['slip_angle_max']}")
+    return config
+
+
+def rig_from_config(config: dict[str, Any]) -> RigParams:
+    return RigParams(
+        radius=config["wheel_radius"],
+        inertia=config["wheel_inertia"],
+        torque_max=config["torque_max"],
+        time_constant=config["motor_time_constant"],
+        steer_rate_max=config["steer_rate_max"],
+        slip_angle_max=config["slip_angle_max"],
+    )
+
+
+def observation_bounds() -> np.ndarray:
+    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
+    return np.array([5.0, 5.0, 1.0, 1.0, 5.0, 5.0, 1.0, 1.0, 1.0, 1.0], dtype=np.float32)
+
+
+class TireWorkloadTask:
+    """Batched task logic of TireWorkload-v0; the single env is a batch of one."""
+
+    def __init__(self, num_envs: int, config: dict[str, Any]):
+        self.num_envs = num_envs
+        self.config = config
+        self.vehicle = rig_from_config(config)
+        self.model = config["tire_model"]
+        self.steered = config["task"] == "direction"
+        self.dt = 1.0 / config["policy_frequency"]
+        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
+        self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
+        self.settle_steps = int(round(config["settle_time"] * config["policy_frequency"]))
+        self.noise = (config["speed_noise_std"], config["slip_angle_noise_std"])
+        self.dt_column = np.full(num_envs, self.dt)
+
+        self.state = RigState.zeros(num_envs)
+        self.streams = rng.seed_states(np.arange(num_envs))
+        self.steps = np.zeros(num_envs, dtype=np.int64)
+        zeros = lambda: np.zeros(num_envs)  # noqa: E731
+        self.speed, self.load, self.theta, self.forward = zeros(), zeros(), zeros(), np.ones(num_envs, dtype=bool)
+        self.alpha_peak, self.alpha_rate = zeros(), zeros()
+        self.tire = TireParams(zeros(), zeros(), zeros())
+        self.prev_action = np.zeros((num_envs, 2))
+        self.last = (zeros(), zeros())  # (f_x, f_y) of the last step
+        self.sums = {key: zeros() for key in ("eta", "directed", "error", "fx", "fy")}
+        self.peak_slip = zeros()
+        self.oracle_value = zeros()
+        self.oracle_pair = (zeros(), zeros())
+        self.oracle_table = (np.zeros((num_envs, ORACLE_NODES)), np.zeros((num_envs, ORACLE_NODES)))
+        self.obs = np.zeros((num_envs, 10), dtype=np.float32)
+        self.obs_high = observation_bounds()
+        self.single_action_space = spaces.Box(-1.0, 1.0, (2 if self.steered else 1,), np.float32)
+        self.single_observation_space = box(self.obs_high)
+        self.primary_metric = ("directed_workload", 1.0)
+
+    # ---------------------------------------------------------------- reset
+    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
+        self.streams[index] = rng.seed_states(seeds)
+
+    def reset(self, index: np.ndarray) -> None:
+        """Draw new episodes for rows `index` from their own streams; solve their oracles."""
+        cfg = self.config
+        self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
+        self.theta[index] = np.deg2rad(draw(cfg["theta_deg"], u[:, 0]))
+        wanted = {"traction": np.ones(len(index), bool), "braking": np.zeros(len(index), bool)}
+        self.forward[index] = wanted.get(cfg["direction"], u[:, 1] < 0.5)
+        self.alpha_peak[index] = draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
+        self.speed[index] = draw(cfg["speed"], u[:, 4])
+        self.load[index] = draw(cfg["normal_load"], u[:, 5])
+        self.tire.mu_max[index] = draw(cfg["mu_max"], u[:, 6])
+        self.tire.lambda_p0[index] = draw(cfg["lambda_p0"], u[:, 7])
+        self.tire.phi[index] = draw(cfg["phi"], u[:, 8])
+
+        self.state.wheel_speed[index] = self.speed[index]  # rolling freely: λ = 0
+        self.state.motor_torque[index] = 0.0
+        self.state.slip_angle[index] = 0.0
+        self.alpha_rate[index] = 0.0 if self.steered else self._profile(index, np.zeros((len(index), 1)))[1][:, 0]
+        self.steps[index] = 0
+        self.prev_action[index] = 0.0
+        self.last[0][index] = 0.0
+        self.last[1][index] = 0.0
+        for value in self.sums.values():
+            value[index] = 0.0
+        self.peak_slip[index] = 0.0
+        self._solve_oracle(index)
+        self._observe(index, reset=True)
+
+    def _profile(self, index: Any, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The slip_angle task's corner α = α_peak sin²(πt/T) and its rate at times t (n, K)."""
+        period = self.max_steps * self.dt
+        peak = self.alpha_peak[index][:, None]
+        phase = np.pi * t / period
+        return peak * np.sin(phase) ** 2, peak * np.pi / period * np.sin(2.0 * phase)
+
+    def _solve_oracle(self, index: np.ndarray) -> None:
+        """Physical limit of the new episodes: the tire model's best directed workload.
+
+        direction: the numerically optimal (λ, α) for θ (`best_slip_pair`); slip_angle: the
+        best workload at each slip angle of the corner, solved at ORACLE_NODES angles from 0
+        to |α_peak| and interpolated at the steady steps' angles (error < 1e-3).
+        """
+        tire = self.tire.take(index)
+        if self.steered:
+            slip, alpha, value = best_slip_pair(self.model, self.theta[index], tire, self.vehicle.slip_angle_max)
+            self.oracle_pair[0][index], self.oracle_pair[1][index] = slip, alpha
+            self.oracle_value[index] = value
+            return
+        nodes = np.abs(self.alpha_peak[index])[:, None] * np.linspace(0.0, 1.0, ORACLE_NODES)
+        slip, eta = best_slip_for_angle(self.model, nodes, tire, self.forward[index])
+        self.oracle_table[0][index], self.oracle_table[1][index] = slip, eta
+        ends = (np.arange(self.settle_steps, self.max_steps) + 1) * self.dt
+        alpha, _ = self._profile(index, np.broadcast_to(ends, (len(index), ends.size)))
+        self.oracle_value[index] = self._interpolate(eta, alpha, index).mean(axis=1)
+
+    def _interpolate(self, table: np.ndarray, alpha: np.ndarray, index: Any) -> np.ndarray:
+        """Row-wise linear interpolation at |α| (n, K) of a table on the nodes 0 … |α_peak|."""
+        peak = np.maximum(np.abs(self.alpha_peak[index]), 1e-12)[:, None]
+        position = np.clip(np.abs(alpha) / peak * (ORACLE_NODES - 1), 0.0, ORACLE_NODES - 1)
+        low = np.minimum(position.astype(np.int64), ORACLE_NODES - 2)
+        frac = position - low
+        return np.take_along_axis(table, low, axis=1) * (1.0 - frac) + np.take_along_axis(table, low + 1, axis=1) * frac
+
+    # ---------------------------------------------------------------- step
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
+        action = np.clip(action, -1.0, 1.0)
+        rig = self.vehicle
+        sub_dt = self.dt / self.n_substeps
+        alpha_before = self.state.slip_angle.copy()
+        if self.steered:
+            path = steering_path(alpha_before, action[:, 1], rig, sub_dt, self.n_substeps)
+        else:
+            t = self.steps[:, None] * self.dt + np.arange(1, self.n_substeps + 1) * sub_dt
+            path, _ = self._profile(slice(None), t)
+        record = rig_step(self.model, rig, self.state, self.tire, self.speed, self.load, action[:, 0] * rig.torque_max, path, sub_dt)
+        self.steps += 1
+        if self.steered:
+            self.alpha_rate = (self.state.slip_angle - alpha_before) / self.dt
+        else:
+            self.alpha_rate = self._profile(slice(None), self.steps[:, None] * self.dt)[1][:, 0]
+        self.prev_action[:, : action.shape[1]] = action
+        self.last = (record.fx, record.fy)
+        force, wrong_way = self._reward_terms(record.fx, record.fy)
+        self._accumulate(record)
+        self._observe(slice(None))
+        truncated = self.steps >= self.max_steps
+        parts = {"reward_force": force, "reward_wrong_direction": wrong_way}
+        return self.obs, force + wrong_way, np.zeros_like(truncated), truncated, parts
+
+    def _reward_terms(self, fx: np.ndarray, fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """direction: (f·e_θ/μmax, 0); slip_angle: (η, −2·max(0, wrong-way f_x)/μmax)."""
+        mu = self.tire.mu_max
+        if self.steered:
+            return (fx * np.cos(self.theta) + fy * np.sin(self.theta)) / mu, np.zeros_like(fx)
+        sign = np.where(self.forward, 1.0, -1.0)
+        return workload(fx, fy, mu), -WRONG_WAY_WEIGHT * np.maximum(-sign * fx, 0.0) / mu
+
+    def _accumulate(self, record: Any) -> None:
+        """Steady-part sums of the episode metrics (steps after settle_time)."""
+        steady = self.steps > self.settle_steps
+        mu = self.tire.mu_max
+        fx, fy = record.fx, record.fy
+        eta = workload(fx, fy, mu)
+        if self.steered:
+            directed = (fx * np.cos(self.theta) + fy * np.sin(self.theta)) / mu
+            error = np.abs(np.angle(np.exp(1j * (np.arctan2(fy, fx) - self.theta))))
+        else:
+            directed = direction_constrained_workload(fx, fy, mu, self.forward)
+            error = np.zeros_like(fx)
+        for key, value in (("eta", eta), ("directed", directed), ("error", error), ("fx", fx / mu), ("fy", fy / mu)):
+            self.sums[key] += np.where(steady, value, 0.0)
+        self.peak_slip = np.where(steady, np.maximum(self.peak_slip, np.abs(record.slip)), self.peak_slip)
+
+    def step_info(self) -> dict[str, np.ndarray]:
+        """Per-step info: dt and, privileged, the tire model's optimal slip ratio and slip angle
+        now (`oracle_slip_target`, `oracle_slip_angle_target`)."""
+        if self.steered:
+            slip, alpha = self.oracle_pair
+        else:
+            alpha = self.state.slip_angle
+            slip = self._interpolate(self.oracle_table[0], alpha[:, None], slice(None))[:, 0]
+        return {"dt": self.dt_column.copy(), "oracle_slip_target": slip.copy(), "oracle_slip_angle_target": alpha.copy()}
+
+    def _observe(self, index: Any, reset: bool = False) -> None:
+        """Sensors → scaled observation rows (noise-free at reset)."""
+        speed = self.speed[index]
+        wheel = self.state.wheel_speed[index]
+        alpha = self.state.slip_angle[index]
+        if not reset and (self.noise[0] > 0 or self.noise[1] > 0):
+            self.streams, z = rng.normal(self.streams, 3)
+            speed, wheel, alpha = speed + self.noise[0] * z[:, 0], wheel + self.noise[0] * z[:, 1], alpha + self.noise[1] * z[:, 2]
+        rig = self.vehicle
+        obs = self.obs
+        obs[index, 0] = speed / SPEED_SCALE
+        obs[index, 1] = wheel / SPEED_SCALE
+        obs[index, 2] = slip_ratio(wheel, speed)
+        obs[index, 3] = alpha / rig.slip_angle_max
+        obs[index, 4] = self.alpha_rate[index] / rig.steer_rate_max
+        obs[index, 5] = self.load[index] / LOAD_SCALE
+        if self.steered:
+            obs[index, 6], obs[index, 7] = np.cos(self.theta[index]), np.sin(self.theta[index])
+        else:
+            obs[index, 6], obs[index, 7] = np.where(self.forward[index], 1.0, -1.0), 0.0
+        obs[index, 8:] = self.prev_action[index]
+        np.minimum(obs, self.obs_high, out=obs)
+        np.maximum(obs, -self.obs_high, out=obs)
+
+    # ---------------------------------------------------------------- metrics
+    def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
+        """Reward-independent metrics over the steady part for rows `index` (episode end)."""
+        count = np.maximum(self.steps[index] - self.settle_steps, 1)
+        mean = {key: value[index] / count for key, value in self.sums.items()}
+        oracle = self.oracle_value[index]
+        return {
+            "workload": mean["eta"],
+            "directed_workload": mean["directed"],
+            "direction_error_deg": np.rad2deg(mean["error"]) if self.steered else np.full(len(index), np.nan),
+            "peak_abs_slip": self.peak_slip[index].copy(),
+            "mean_fx": mean["fx"],
+            "mean_fy": mean["fy"],
+            "oracle_workload": np.ones(len(index)),
+            "oracle_directed_workload": oracle.copy(),
+            "limit_ratio": mean["directed"] / np.maximum(oracle, 1e-9),
+        }
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals for plots: not seen by controllers."""
+        fx, fy = self.last
+        return {
+            "time": self.steps * self.dt,
+            "slip": slip_ratio(self.state.wheel_speed, self.speed),
+            "slip_angle": self.state.slip_angle.copy(),
+            "motor_torque": self.state.motor_torque.copy(),
+            "workload": workload(fx, fy, self.tire.mu_max),
+            "force_direction_deg": np.rad2deg(np.arctan2(fy, fx)),
+        }
+
+    def render_frame(self, i: int) -> np.ndarray:
+        from envs.render_tire_workload import render_frame
+
+        return render_frame(self, i)
+
+
+def make_task(num_envs: int, kwargs: dict[str, Any]) -> TireWorkloadTask:
+    return TireWorkloadTask(num_envs, make_config(kwargs))
+
+
+class TireWorkloadEnv(TaskEnv):
+    """
+    ## Description
+
+    One wheel of an in-wheel-motor car on a tire rig (Fuse-thesis chapter 5, DESIGN §2.1): the
+    ground speed V and the normal load N are held, the agent spins the wheel with its motor
+    (slip ratio λ = (V_w − V)/max(|V_w|, |V|), eq. 2-15, through the wheel's rotational
+    dynamics) and, in the `direction` task, steers it (slip angle α). A tire's force is
+    bounded by μmax·N; using all of it in a wanted direction θ needs the right *pair* (λ, α).
+    The thesis' λ-Method gives that pair in closed form under its own tire model (eqs.
+    5-1..5-9, the `lambda_method` baseline); on a brush tire or a combined-slip Magic Formula
+    tire the pair misses the direction, which a learned controller can correct.
+
+    Physics (envs.core.tire_rig, envs.core.combined_slip): (J/r²) dV_w/dt = T/r − N f_x(λ, α)
+    with a semi-implicit wheel update, a 5 ms motor lag, |T| ≤ `torque_max`, a rate- and
+    range-limited steering actuator; the tire model is `tire_model`:
+
+    * `"lambda_method"`: force μ(|λ|)N along V⃗_w − V⃗ with the combined slip |λ| of eqs.
+      2-16..2-18 and a Magic Formula μ(·) peaking at λp0;
+    * `"brush"`: the brush model (eqs. 2-20..2-31), stiffness ratio φ, K_b = 1/λp0;
+    * `"magic_formula"`: a combined-slip Magic Formula (PAC2002 weighting, CommonRoad
+      coefficients), capped on the friction circle.
+
+    Tasks (`task`):
+
+    * `"direction"`: a force direction θ ∈ [0°, 180°] in the wheel frame per episode (0°
+      traction, 90° lateral, 180° braking), observed. Action: torque and steering rate.
+    * `"slip_angle"`: α follows a corner, α(t) = α_peak sin²(πt/T) (the cornering
+      experiments, Fig. 41–43), observed; the force must point forward (traction) or
+      backward (braking). Action: torque only.
+
+    ## Action Space
+
+    `Box(-1, 1, (2,), float32)` (`direction`) or `Box(-1, 1, (1,), float32)` (`slip_angle`):
+    wheel torque as a fraction of `torque_max` (negative brakes), and the steering rate as a
+    fraction of `steer_rate_max` (α is held within ±`slip_angle_max`). Values outside
+    [−1, 1] are clipped; NaN or inf raise `ValueError`.
+
+    ## Observation Space
+
+    `Box(-high, high, (10,), float32)`, clipped to the bounds; never μmax, λp0 or φ:
+
+    | Index | Observation | Unit | Scaling | Bound |
+    |---|---|---|---|---|
+    | 0 | ground speed V (measured) | m/s | / 20 | ±5 |
+    | 1 | wheel rim speed V_w = rω (measured) | m/s | / 20 | ±5 |
+    | 2 | slip ratio λ from the measured speeds | – | 1 | ±1 |
+    | 3 | slip angle α (measured) | rad | / `slip_angle_max` | ±1 |
+    | 4 | slip-angle rate (last step's, or the corner's) | rad/s | / `steer_rate_max` | ±5 |
+    | 5 | normal load N | N | / 5000 | ±5 |
+    | 6, 7 | `direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0 | – | 1 | ±1 |
+    | 8, 9 | previous (clipped) action; index 9 is 0 in `slip_angle` | – | 1 | ±1 |
+
+    ## Rewards
+
+    Per step, from the tire force at the end of each substep (averaged over the step):
+    `direction`: the force component along θ divided by μmax·N (at most 1;
+    `info["reward_force"]`). `slip_angle`: the workload η = |F|/(μmax N) (`reward_force`)
+    minus 2 × the longitudinal force fraction pointing the wrong way
+    (`info["reward_wrong_direction"]`), so braking in a traction corner costs more than the
+    lateral force it earns.
+
+    ## Starting State
+
+    The wheel rolls freely (λ = 0) at α = 0 with zero torque; the first observation is
+    noise-free. θ, the corner (α_peak with a random sign, traction or braking), V, N,
+    μmax, λp0 and φ are drawn per episode from their keywords (a number fixes them).
+
+    ## Episode End
+
+    Truncation after `duration` seconds (500 steps by default); no termination. At the last
+    step `info["episode_metrics"]` holds, over the steady part (steps ending after
+    `settle_time`): `workload` (mean η), `directed_workload` (`direction`: mean force
+    component along θ over μmax N; `slip_angle`: mean η counted only while the longitudinal
+    force points the wanted way), `direction_error_deg` (mean |force direction − θ|; NaN in
+    `slip_angle`), `peak_abs_slip` (max |λ|), `mean_fx`, `mean_fy` (mean forces over μmax N),
+    the physical limit `oracle_workload` = 1 and `oracle_directed_workload` (the tire model's
+    numerically optimal (λ, α) for θ, or best λ at each slip angle of the corner, with the
+    least slip among equals), and `limit_ratio = directed_workload /
+    oracle_directed_workload`.
+
+    `info` at every step holds `dt` and, privileged and labelled so, `oracle_slip_target`
+    and `oracle_slip_angle_target` (the optimal λ and α now; used only by the
+    `optimal_pair` oracle baseline).
+
+    ## Arguments
+
+    | Keyword | Default | Meaning |
+    |---|---|---|
+    | `scenario` | `"default"` | `"default"`, `"tab9"` (Tab. 9 wheel: V 10 m/s, N 2500 N, μmax 1, λp0 0.16, φ 0.8), `"cornering"` (Tab. 9 wheel, `slip_angle` task) |
+    | `task` | `"direction"` | `"direction"` or `"slip_angle"` |
+    | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` |
+    | `theta_deg` | (0, 180) | force direction θ in degrees, number or (lo, hi) range |
+    | `direction` | `"random"` | `slip_angle` task: `"traction"`, `"braking"` or `"random"` |
+    | `slip_angle_peak` | (0.03, 0.25) | corner's peak |α| in rad (≤ `slip_angle_max`) |
+    | `speed` | (5, 20) | ground speed V in m/s |
+    | `normal_load` | (1500, 3500) | N in newtons |
+    | `mu_max` | (0.3, 1.0) | peak friction |
+    | `lambda_p0` | 0.16 | peak slip ratio of the pure longitudinal curve |
+    | `phi` | 0.8 | stiffness ratio φ = C_y/C_x (brush, Magic Formula) |
+    | `wheel_radius`, `wheel_inertia` | 0.302 m, 1.24 kg m² | FPEV2-Kanon front wheel |
+    | `torque_max`, `motor_time_constant` | 1200 N m, 0.005 s | rig drive [assumed] |
+    | `steer_rate_max`, `slip_angle_max` | 1 rad/s, 0.35 rad | steering actuator [assumed] |
+    | `duration`, `settle_time` | 1.0 s, 0.3 s | episode length; start of the metrics' steady part |
+    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz |
+    | `speed_noise_std`, `slip_angle_noise_std` | 0, 0 | Gaussian noise on measured speeds (m/s) and α (rad) |
+
+    Every range keyword takes a number or a (lo, hi) pair. Invalid or unknown keywords raise
+    `ValueError` naming the key and the allowed values.
+
+    ## Vectorized environment
+
+    `gym.make_vec("chassis/TireWorkload-v0", num_envs=N, vectorization_mode="vector_entry_point")`
+    returns `TireWorkloadVectorEnv`: the same batched core with N rows, same-step autoreset.
+    Sub-env i reset with seed s behaves exactly like this env reset with seed s + i.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    make_task = staticmethod(make_task)
+
+
+class TireWorkloadVectorEnv(TaskVectorEnv):
+    """Native batched TireWorkload-v0 (see `TireWorkloadEnv` for the task). Same-step autoreset."""
+
+    make_task = staticmethod(make_task)

@@ -1,0 +1,215 @@
+"""chassis/TireWorkload-v0: API contracts, physics, metrics, vectorisation, validation."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from agents.evaluation import rollout
+from baselines import make_baseline
+from envs.core.combined_slip import TIRE_MODELS
+from envs.tire_workload import METRICS, TireWorkloadEnv, TireWorkloadVectorEnv
+
+ENV_ID = "chassis/TireWorkload-v0"
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"task": "slip_angle", "tire_model": "brush", "speed_noise_std": 0.05, "slip_angle_noise_std": 0.002}])
+def test_env_checkers(kwargs):
+    env = gym.make(ENV_ID, **kwargs)
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(TireWorkloadEnv(**kwargs), warn=True)
+
+
+def test_registration_spaces_and_render():
+    assert isinstance(gym.make("envs:chassis/TireWorkload-v0").unwrapped, TireWorkloadEnv)
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    assert isinstance(vec, TireWorkloadVectorEnv)
+    assert vec.single_action_space.shape == (2,) and vec.single_observation_space.shape == (10,)
+    assert gym.make(ENV_ID, task="slip_angle").action_space.shape == (1,)
+    for mode in ("sync", "async"):
+        other = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode)
+        np.testing.assert_array_equal(other.reset(seed=3)[0], vec.reset(seed=3)[0])
+        other.close()
+    env = gym.make(ENV_ID, render_mode="rgb_array", task="slip_angle")
+    env.reset(seed=0)
+    for _ in range(50):
+        env.step([0.4])
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.std() > 10
+
+
+def episode(env, action, seed=0):
+    env.reset(seed=seed)
+    total = 0.0
+    while True:
+        _, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        if terminated or truncated:
+            return total, info
+
+
+def test_free_rolling_wheel_has_no_force_and_a_locked_wheel_slides():
+    env = TireWorkloadEnv(scenario="tab9", tire_model="lambda_method", theta_deg=0.0)
+    total, info = episode(env, np.zeros(2))
+    m = info["episode_metrics"]
+    assert abs(total) < 1e-6 and m["workload"] < 1e-6 and m["peak_abs_slip"] < 1e-6
+    assert m["direction_error_deg"] == pytest.approx(0.0)  # atan2(0, 0) = 0, the wanted θ
+    # Full braking torque locks the wheel: λ → −1, pure braking force μ(1)N < μmax N.
+    env = TireWorkloadEnv(scenario="tab9", tire_model="lambda_method", theta_deg=180.0)
+    _, info = episode(env, np.array([-1.0, 0.0]))
+    m = info["episode_metrics"]
+    assert m["peak_abs_slip"] == pytest.approx(1.0) and m["mean_fx"] < -0.5
+    assert 0.5 < m["directed_workload"] < 0.9 and m["direction_error_deg"] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_wheel_spin_up_follows_the_rotational_dynamics():
+    """Before the tire bites, J dω/dt = T − r F_x with the lagged torque."""
+    env = TireWorkloadEnv(scenario="tab9", tire_model="brush", theta_deg=0.0, policy_frequency=1000, simulation_frequency=1000)
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    rig = task.vehicle
+    for _ in range(20):
+        wheel_before = task.state.wheel_speed[0]
+        torque_before = task.state.motor_torque[0]
+        env.step(np.array([1.0, 0.0]))
+        lag, mean = np.exp(-1e-3 / rig.time_constant), rig.time_constant / 1e-3 * (1 - np.exp(-1e-3 / rig.time_constant))
+        torque_mean = rig.torque_max + (torque_before - rig.torque_max) * mean
+        force = task.last[0][0] * task.load[0]  # the end force of the step
+        expected = (torque_mean / rig.radius - force) * 1e-3 / rig.wheel_mass
+        assert task.state.wheel_speed[0] - wheel_before == pytest.approx(expected, rel=0.05)
+        assert task.state.motor_torque[0] == pytest.approx(rig.torque_max + (torque_before - rig.torque_max) * lag)
+
+
+def test_steering_is_rate_and_range_limited():
+    env = TireWorkloadEnv(scenario="tab9", theta_deg=90.0)
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    env.step(np.array([0.0, 1.0]))
+    assert task.state.slip_angle[0] == pytest.approx(task.vehicle.steer_rate_max * env.unwrapped.dt)
+    for _ in range(400):
+        obs, *_ = env.step(np.array([0.0, 5.0]))  # clipped to +1
+    assert task.state.slip_angle[0] == pytest.approx(task.vehicle.slip_angle_max)
+    assert obs[3] == pytest.approx(1.0) and obs[4] == pytest.approx(0.0)
+
+
+def test_reward_is_the_directed_force_and_metrics_cover_the_steady_part():
+    env = TireWorkloadEnv(scenario="tab9", tire_model="magic_formula", theta_deg=60.0, duration=0.5, settle_time=0.2)
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    directed = []
+    for k in range(250):
+        _, reward, _, truncated, info = env.step(np.array([0.3, 0.5 if k < 60 else 0.0]))
+        fx, fy = task.last[0][0], task.last[1][0]
+        projection = (fx * np.cos(np.pi / 3) + fy * np.sin(np.pi / 3)) / task.tire.mu_max[0]
+        assert reward == pytest.approx(projection) and info["reward_force"] == pytest.approx(projection)
+        directed.append(projection)
+    assert truncated
+    m = info["episode_metrics"]
+    assert set(m) == set(METRICS)
+    assert m["directed_workload"] == pytest.approx(np.mean(directed[100:]))
+    assert m["limit_ratio"] == pytest.approx(m["directed_workload"] / m["oracle_directed_workload"])
+    assert m["oracle_workload"] == 1.0 and m["oracle_directed_workload"] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_slip_angle_task_follows_the_corner_and_penalises_the_wrong_direction():
+    env = TireWorkloadEnv(scenario="cornering", tire_model="lambda_method", direction="traction", slip_angle_peak=0.2)
+    obs, _ = env.reset(seed=1)
+    task = env.unwrapped.task
+    assert obs[6] == 1.0 and obs[7] == 0.0
+    peak = task.alpha_peak[0]
+    assert abs(peak) == pytest.approx(0.2)
+    for k in range(250):
+        obs, reward, _, _, info = env.step(np.array([-0.3]))  # braking in a traction corner
+    t = 250 * env.unwrapped.dt
+    assert task.state.slip_angle[0] == pytest.approx(peak * np.sin(np.pi * t / 1.0) ** 2)
+    assert obs[3] == pytest.approx(task.state.slip_angle[0] / task.vehicle.slip_angle_max, rel=1e-6)
+    assert info["reward_wrong_direction"] < 0 and reward < info["reward_force"]
+    _, info = episode(env, np.array([-0.3]), seed=1)
+    m = info["episode_metrics"]
+    assert m["directed_workload"] == 0.0 and np.isnan(m["direction_error_deg"]) and m["mean_fx"] < 0
+
+
+def test_rig_integration_at_the_default_step_matches_a_fine_reference():
+    """The semi-implicit wheel at 2 ms against 0.05 ms substeps, on every tire model and task."""
+    for model in TIRE_MODELS:
+        for kwargs in ({"scenario": "default"}, {"scenario": "cornering", "direction": "braking"}):
+            results = []
+            for sim in (500, 20000):
+                vec = gym.make_vec(ENV_ID, num_envs=6, vectorization_mode="vector_entry_point", tire_model=model, simulation_frequency=sim, **kwargs)
+                controller = make_baseline(ENV_ID, "lambda_method", vec)
+                results.append(rollout(vec, controller, seed=5).metrics)
+            coarse, fine = results
+            np.testing.assert_allclose(coarse["directed_workload"], fine["directed_workload"], rtol=0.005)
+            np.testing.assert_allclose(coarse["peak_abs_slip"], fine["peak_abs_slip"], rtol=0.02)
+
+
+def test_vector_sub_env_equals_single_env_step_by_step():
+    """Sub-env i reset with seed s ≡ single env reset with seed s + i, across autoresets."""
+    kwargs = dict(duration=0.1, settle_time=0.02, speed_noise_std=0.05, slip_angle_noise_std=0.001)
+    n, seed = 3, 11
+    for task in ("direction", "slip_angle"):
+        vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", task=task, **kwargs)
+        singles = [TireWorkloadEnv(task=task, **kwargs) for _ in range(n)]
+        obs, _ = vec.reset(seed=seed)
+        for i, env in enumerate(singles):
+            np.testing.assert_array_equal(obs[i], env.reset(seed=seed + i)[0])
+        rng = np.random.default_rng(0)
+        ends = 0
+        for _ in range(120):
+            action = rng.uniform(-1, 1, (n,) + vec.single_action_space.shape)
+            obs, reward, terminated, truncated, info = vec.step(action)
+            for i, env in enumerate(singles):
+                o, r, te, tr, inf = env.step(action[i])
+                if te or tr:
+                    ends += 1
+                    for key, value in inf["episode_metrics"].items():
+                        np.testing.assert_equal(info["final_info"]["episode_metrics"][key][i], value)
+                    o, _ = env.reset()
+                np.testing.assert_array_equal(obs[i], o)
+                assert reward[i] == r and truncated[i] == tr
+        assert ends >= 2 * n
+
+
+def test_invalid_input_is_rejected_with_a_clear_message():
+    for kwargs, words in (
+        ({"tire_model": "pacejka"}, "tire_model"),
+        ({"task": "drift"}, "task"),
+        ({"theta_deg": 200}, "theta_deg"),
+        ({"mu_max": (0.8, 0.2)}, "mu_max"),
+        ({"settle_time": 2.0}, "settle_time"),
+        ({"slip_angle_peak": 0.5}, "slip_angle_peak"),
+        ({"simulation_frequency": 750}, "simulation_frequency"),
+        ({"wheel_speed": 3}, "unknown"),
+    ):
+        with pytest.raises(ValueError, match=words):
+            TireWorkloadEnv(**kwargs)
+    env = TireWorkloadEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.array([np.nan, 0.0]))
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    model=st.sampled_from(TIRE_MODELS),
+    task=st.sampled_from(["direction", "slip_angle"]),
+    edge=st.sampled_from(["low", "high"]),
+    seed=st.integers(0, 2**31),
+)
+def test_no_nan_at_the_parameter_edges(model, task, edge, seed):
+    pick = 0 if edge == "low" else 1
+    ranges = {"speed": (0.5, 60.0), "normal_load": (100.0, 20000.0), "mu_max": (0.05, 2.0), "lambda_p0": (0.02, 0.5), "phi": (0.2, 2.0)}
+    kwargs = {key: value[pick] for key, value in ranges.items()}
+    env = TireWorkloadEnv(tire_model=model, task=task, duration=0.2, settle_time=0.05, torque_max=1e5, **kwargs)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(100):
+        obs, reward, _, truncated, info = env.step(rng.choice([-1.0, 1.0], env.action_space.shape) * rng.uniform(0, 1))
+        task_state = env.unwrapped.task.state
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        assert np.all(np.isfinite([task_state.wheel_speed[0], task_state.motor_torque[0], task_state.slip_angle[0]]))
+    assert truncated
+    assert all(np.isfinite(v) or key == "direction_error_deg" for key, v in info["episode_metrics"].items())
