@@ -1,4 +1,5 @@
-"""Scoreboard plots (thesis Fig. 65–70 style): speeds, slip ratio and torque over time."""
+"""Scoreboard plots (thesis Fig. 65–70 style): each env's trace signals over time, every
+controller on one episode, and the primary metric per controller against the physical limit."""
 
 from __future__ import annotations
 
@@ -11,31 +12,48 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-AXLE_NAMES = ("front", "rear")
+#: Axis labels of the trace signals the envs report (`trace_signals`); others use their name.
+TRACE_LABELS = {
+    "position": "position X [m]",
+    "speed": "speed [m/s]",
+    "wheel_speed": "wheel r·ω [m/s]",
+    "slip": "slip ratio λ [-]",
+    "motor_torque": "motor torque [N m]",
+    "slip_angle": "slip angle α [rad]",
+    "workload": "workload η [-]",
+    "force_direction_deg": "force direction [°]",
+    "action": "action [-]",
+}
+#: Signals of the comparison plot, in order of preference (the first two an env has).
+COMPARISON_SIGNALS = ("speed", "workload", "slip", "force_direction_deg")
 
 
-def _axle_labels(n_axles: int) -> tuple[str, ...]:
-    return AXLE_NAMES if n_axles == 2 else ("driven",)
+def _column_labels(n: int) -> tuple[str, ...]:
+    return ("front", "rear") if n == 2 else tuple(f"{j}" for j in range(n))
+
+
+def _plot_signal(ax: Any, time: np.ndarray, values: np.ndarray, label: str) -> None:
+    """One signal of one episode: (steps,) or (steps, columns)."""
+    if values.ndim == 1:
+        ax.plot(time, values, label=label)
+        return
+    for j, column in enumerate(_column_labels(values.shape[1])):
+        ax.plot(time, values[:, j], label=f"{label} ({column})" if label else column)
 
 
 def plot_controller(score: Any, episode: int, path: Path) -> None:
-    """Vehicle and wheel speed, slip ratio, motor torque of one episode."""
+    """Every trace signal (and the action) of one episode, one panel each."""
     traces = score.result.traces
     time = traces["time"][:, episode]
-    labels = _axle_labels(traces["wheel_speed"].shape[2])
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True)
-    axes[0].plot(time, traces["speed"][:, episode], "k", label="vehicle V")
-    for j, label in enumerate(labels):
-        axes[0].plot(time, traces["wheel_speed"][:, episode, j], label=f"wheel r·ω ({label})")
-        axes[1].plot(time, traces["slip"][:, episode, j], label=label)
-        axes[2].plot(time, traces["motor_torque"][:, episode, j], label=label)
-    axes[0].set_ylabel("speed [m/s]")
-    axes[1].set_ylabel("slip ratio λ [-]")
-    axes[2].set_ylabel("motor torque [N m]")
-    axes[2].set_xlabel("time [s]")
-    for ax in axes:
+    names = [name for name in traces if name != "time"]
+    fig, axes = plt.subplots(len(names), 1, figsize=(7.5, 1.9 * len(names) + 0.6), sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        _plot_signal(ax, time, traces[name][:, episode], "")
+        ax.set_ylabel(TRACE_LABELS.get(name, name), fontsize=8)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="best")
+        if traces[name].ndim == 3:
+            ax.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle(f"{score.controller} — episode {episode}")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -43,18 +61,19 @@ def plot_controller(score: Any, episode: int, path: Path) -> None:
 
 
 def plot_comparison(board: Any, episode: int, path: Path) -> None:
-    """Vehicle speed and front-axle slip of every controller on the same episode."""
-    fig, axes = plt.subplots(2, 1, figsize=(7.5, 5.5), sharex=True)
+    """Two key signals of every controller on the same episode."""
+    traces = board.scores[0].result.traces
+    names = [name for name in COMPARISON_SIGNALS if name in traces][:2]
+    fig, axes = plt.subplots(len(names), 1, figsize=(7.5, 2.8 * len(names)), sharex=True, squeeze=False)
     for score in board.scores:
-        traces = score.result.traces
-        axes[0].plot(traces["time"][:, episode], traces["speed"][:, episode], label=score.controller)
-        axes[1].plot(traces["time"][:, episode], traces["slip"][:, episode, 0], label=score.controller)
-    axes[0].set_ylabel("vehicle speed [m/s]")
-    axes[1].set_ylabel("slip ratio, first driven axle")
-    axes[1].set_xlabel("time [s]")
-    for ax in axes:
+        for ax, name in zip(axes[:, 0], names):
+            values = score.result.traces[name][:, episode]
+            _plot_signal(ax, score.result.traces["time"][:, episode], values if values.ndim == 1 else values[:, 0], score.controller)
+    for ax, name in zip(axes[:, 0], names):
+        ax.set_ylabel(TRACE_LABELS.get(name, name) + (" (first column)" if traces[name].ndim == 3 else ""), fontsize=8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle(f"{board.env_id} — episode {episode} (seed {board.seed + episode})")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -62,8 +81,8 @@ def plot_comparison(board: Any, episode: int, path: Path) -> None:
 
 
 def plot_summary(board: Any, path: Path) -> None:
-    """Mean of the first metric per controller, with the physical limit as a line."""
-    metric = board.metric_names[0]
+    """Mean ± std of the env's primary metric per controller, the physical limit as a line."""
+    metric = board.primary_metric[0] if board.primary_metric[0] in board.metric_names else board.metric_names[0]
     names = [s.controller for s in board.scores]
     means = [np.nanmean(s.result.metrics[metric]) for s in board.scores]
     stds = [np.nanstd(s.result.metrics[metric]) for s in board.scores]

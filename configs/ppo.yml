@@ -53,3 +53,22 @@ chassis/MinimumTime-v0:
   use_sde: true
   sde_sample_freq: 64
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+
+chassis/TireWorkload-v0:
+  # Dense per-step reward (the force along the wanted direction, at most 1) and a regulation
+  # task whose slip dynamics settle in ~20 ms: γ = 0.98 (horizon ≈ 50 steps = 0.1 s at
+  # 500 Hz). One config for every tire model: pick it with --env-kwargs tire_model:'brush'.
+  # n_timesteps is the short default budget; docs/results.md records the 15-minute runs.
+  n_envs: 64
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"

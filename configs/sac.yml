@@ -47,3 +47,21 @@ chassis/MinimumTime-v0:
   use_sde: true
   sde_sample_freq: 64
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+
+chassis/TireWorkload-v0:
+  # Same gradient-step economy as Traction (4 gradient steps per 64 env steps); γ = 0.98 as
+  # for PPO (configs/ppo.yml). Pick the tire model with --env-kwargs tire_model:'brush'.
+  n_envs: 64
+  n_timesteps: !!float 1e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 1000000
+  learning_starts: 10000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.98
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[64, 64])"

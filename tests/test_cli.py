@@ -150,3 +150,16 @@ def test_minimum_time_trains_and_scores_on_a_tiny_budget(tmp_path):
     board = (logs / "ppo" / "chassis_MinimumTime-v0_1" / "scoreboard" / "scoreboard.md").read_text()
     for name in ("bang_bang_estimated", "bang_bang_uniform", "bang_bang_true_map", "ppo", "physical limit"):
         assert name in board
+
+
+def test_tire_workload_trains_and_scores_on_a_tiny_budget(tmp_path):
+    """The third env through the same CLI: SAC on the cornering task with the brush tire."""
+    logs = tmp_path / "logs"
+    code = train.main(
+        ["--algo", "sac", "--env", "chassis/TireWorkload-v0", "-n", "512", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "2", "-f", str(logs),
+         "--env-kwargs", "scenario:'cornering'", "tire_model:'brush'"]
+    )
+    assert code == 0
+    board = (logs / "sac" / "chassis_TireWorkload-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    for name in ("lambda_method", "fixed_slip", "optimal_pair (privileged oracle)", "sac", "physical limit"):
+        assert name in board

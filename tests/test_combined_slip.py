@@ -197,3 +197,17 @@ def test_best_slip_for_angle_beats_both_rules(model):
     for rule in (lambda_method_slip_for_angle(alpha, 0.16, ~forward[:, None]), np.where(forward[:, None], 0.16, -0.16) + 0 * alpha):
         fx, fy = tire_forces(model, rule, alpha, rows)
         assert np.all(eta >= workload(fx, fy, 1.0) - 1e-7)
+
+
+def test_plot_script_writes_the_figure_and_rejects_bad_arguments(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path / "tires.png"
+    done = subprocess.run([sys.executable, "tools/plot_tires.py", "--out", str(out)], cwd=root, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert out.stat().st_size > 10_000
+    bad = subprocess.run([sys.executable, "tools/plot_tires.py", "--phi", "0", "--out", str(tmp_path / "bad.png")], cwd=root, capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--phi" in bad.stderr and not (tmp_path / "bad.png").exists()
