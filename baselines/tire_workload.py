@@ -81,15 +81,16 @@ class LambdaMethod:
 
 
 class FixedSlip(LambdaMethod):
-    """The conventional method: SRC at λ* = +λp0 when the wanted force points forward (cos θ > 0,
-    or a traction corner) and −λp0 otherwise, whatever the slip angle; the steering is the
+    """The conventional method: SRC at λ* = +λp0 when the wanted force points forward (cos θ >
+    1e-6, or a traction corner) and −λp0 otherwise (a purely lateral θ = 90° brakes, as the
+    λ-Method does beyond its coasting direction), whatever the slip angle; the steering is the
     λ-Method's α(θ)."""
 
     name = "fixed_slip"
 
     def targets(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
         _, alpha_target = super().targets(obs, info)
-        forward = obs[:, 6] > 0.0
+        forward = obs[:, 6] > 1e-6
         return np.where(forward, self.lambda_p0, -self.lambda_p0), alpha_target
 
 

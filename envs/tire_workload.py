@@ -11,7 +11,7 @@ from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import draw
 from envs.config import choice, number, number_or_range, resolve_config
 from envs.core import rng
-from envs.core.combined_slip import TIRE_MODELS, TireParams, best_slip_for_angle, best_slip_pair, direction_constrained_workload, workload
+from envs.core.combined_slip import TIRE_MODELS, TireParams, best_slip_for_angle, best_slip_pair, direction_constrained_workload, directed_workload, workload
 from envs.core.tire_rig import RigParams, RigState, rig_step, steering_path
 from envs.core.tires import slip_ratio
 
@@ -46,7 +46,7 @@ def default_config() -> dict[str, Any]:
         "tire_model": "magic_formula",
         "theta_deg": (0.0, 180.0),
         "direction": "random",
-        "slip_angle_peak": (0.03, 0.25),
+        "slip_angle_peak": (0.03, 0.15),
         "speed": (5.0, 20.0),
         "normal_load": (1500.0, 3500.0),
         "mu_max": (0.3, 1.0),
@@ -73,7 +73,7 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "default": {},
     "tab9": dict(TAB9),
     # The cornering experiments (Fig. 41–43): α follows a corner's profile, torque only.
-    "cornering": {**TAB9, "task": "slip_angle", "slip_angle_peak": (0.03, 0.25)},
+    "cornering": {**TAB9, "task": "slip_angle"},
 }
 
 VALIDATORS = {
@@ -113,8 +113,14 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     steps = round(config["duration"] * config["policy_frequency"])
     if round(config["settle_time"] * config["policy_frequency"]) >= steps:
         raise ValueError(f"TireWorkload-v0: settle_time={config['settle_time']} is invalid: it must be shorter than duration={config['duration']} by one control period")
-    if config["slip_angle_peak"][1] > config["slip_angle_max"]:
+    if config["task"] == "slip_angle" and config["slip_angle_peak"][1] > config["slip_angle_max"]:
         raise ValueError(f"TireWorkload-v0: slip_angle_peak={config['slip_angle_peak']} is invalid: it must not exceed slip_angle_max={config['slip_angle_max']}")
+    # The oracle assumes the drive can hold the tire at its limit: T_max ≥ μmax N r.
+    needed = config["mu_max"][1] * config["normal_load"][1] * config["wheel_radius"]
+    if config["torque_max"] < needed:
+        raise ValueError(
+            f"TireWorkload-v0: torque_max={config['torque_max']} is invalid: the tire's largest force needs mu_max·normal_load·wheel_radius = {needed:.0f} N m"
+        )
     return config
 
 
@@ -191,7 +197,7 @@ class TireWorkloadTask:
         self.state.wheel_speed[index] = self.speed[index]  # rolling freely: λ = 0
         self.state.motor_torque[index] = 0.0
         self.state.slip_angle[index] = 0.0
-        self.alpha_rate[index] = 0.0 if self.steered else self._profile(index, np.zeros((len(index), 1)))[1][:, 0]
+        self.alpha_rate[index] = 0.0  # both the steering and the corner start at rest
         self.steps[index] = 0
         self.prev_action[index] = 0.0
         self.last[0][index] = 0.0
@@ -214,7 +220,8 @@ class TireWorkloadTask:
 
         direction: the numerically optimal (λ, α) for θ (`best_slip_pair`); slip_angle: the
         best workload at each slip angle of the corner, solved at ORACLE_NODES angles from 0
-        to |α_peak| and interpolated at the steady steps' angles (error < 1e-3).
+        to |α_peak| and interpolated at the steady steps' angles (the episode mean is within
+        1e-4 of a solve at every step, tested).
         """
         tire = self.tire.take(index)
         if self.steered:
@@ -268,7 +275,7 @@ class TireWorkloadTask:
         """direction: (f·e_θ/μmax, 0); slip_angle: (η, −2·max(0, wrong-way f_x)/μmax)."""
         mu = self.tire.mu_max
         if self.steered:
-            return (fx * np.cos(self.theta) + fy * np.sin(self.theta)) / mu, np.zeros_like(fx)
+            return directed_workload(fx, fy, self.theta, mu), np.zeros_like(fx)
         sign = np.where(self.forward, 1.0, -1.0)
         return workload(fx, fy, mu), -WRONG_WAY_WEIGHT * np.maximum(-sign * fx, 0.0) / mu
 
@@ -279,7 +286,7 @@ class TireWorkloadTask:
         fx, fy = record.fx, record.fy
         eta = workload(fx, fy, mu)
         if self.steered:
-            directed = (fx * np.cos(self.theta) + fy * np.sin(self.theta)) / mu
+            directed = directed_workload(fx, fy, self.theta, mu)
             error = np.abs(np.angle(np.exp(1j * (np.arctan2(fy, fx) - self.theta))))
         else:
             directed = direction_constrained_workload(fx, fy, mu, self.forward)
@@ -376,8 +383,9 @@ class TireWorkloadEnv(TaskEnv):
     tire the pair misses the direction, which a learned controller can correct.
 
     Physics (envs.core.tire_rig, envs.core.combined_slip): (J/r²) dV_w/dt = T/r − N f_x(λ, α)
-    with a semi-implicit wheel update, a 5 ms motor lag, |T| ≤ `torque_max`, a rate- and
-    range-limited steering actuator; the tire model is `tire_model`:
+    with a semi-implicit wheel update, a first-order motor lag (`motor_time_constant`),
+    |T| ≤ `torque_max`, a rate- and range-limited steering actuator; the tire model is
+    `tire_model`:
 
     * `"lambda_method"`: force μ(|λ|)N along V⃗_w − V⃗ with the combined slip |λ| of eqs.
       2-16..2-18 and a Magic Formula μ(·) peaking at λp0;
@@ -437,8 +445,9 @@ class TireWorkloadEnv(TaskEnv):
     `settle_time`): `workload` (mean η), `directed_workload` (`direction`: mean force
     component along θ over μmax N; `slip_angle`: mean η counted only while the longitudinal
     force points the wanted way), `direction_error_deg` (mean |force direction − θ|; NaN in
-    `slip_angle`), `peak_abs_slip` (max |λ|), `mean_fx`, `mean_fy` (mean forces over μmax N),
-    the physical limit `oracle_workload` = 1 and `oracle_directed_workload` (the tire model's
+    `slip_angle`), `peak_abs_slip` (max |λ| at the control steps' ends), `mean_fx`, `mean_fy`
+    (mean forces over μmax N), `oracle_workload` = 1 (the friction circle μmax N; with a
+    prescribed slip angle the achievable η can be lower) and `oracle_directed_workload` (the tire model's
     numerically optimal (λ, α) for θ, or best λ at each slip angle of the corner, with the
     least slip among equals), and `limit_ratio = directed_workload /
     oracle_directed_workload`.
@@ -456,14 +465,14 @@ class TireWorkloadEnv(TaskEnv):
     | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` |
     | `theta_deg` | (0, 180) | force direction θ in degrees, number or (lo, hi) range |
     | `direction` | `"random"` | `slip_angle` task: `"traction"`, `"braking"` or `"random"` |
-    | `slip_angle_peak` | (0.03, 0.25) | corner's peak |α| in rad (≤ `slip_angle_max`) |
+    | `slip_angle_peak` | (0.03, 0.15) | corner's peak |α| in rad (≤ `slip_angle_max`; beyond asin λp0 ≈ 0.161 the λ-Method has no braking point, see `lambda_method_slip_for_angle`) |
     | `speed` | (5, 20) | ground speed V in m/s |
     | `normal_load` | (1500, 3500) | N in newtons |
     | `mu_max` | (0.3, 1.0) | peak friction |
     | `lambda_p0` | 0.16 | peak slip ratio of the pure longitudinal curve |
     | `phi` | 0.8 | stiffness ratio φ = C_y/C_x (brush, Magic Formula) |
     | `wheel_radius`, `wheel_inertia` | 0.302 m, 1.24 kg m² | FPEV2-Kanon front wheel |
-    | `torque_max`, `motor_time_constant` | 1200 N m, 0.005 s | rig drive [assumed] |
+    | `torque_max`, `motor_time_constant` | 1200 N m, 0.005 s | rig drive [assumed]; `torque_max` must reach μmax N r at the ranges' tops |
     | `steer_rate_max`, `slip_angle_max` | 1 rad/s, 0.35 rad | steering actuator [assumed] |
     | `duration`, `settle_time` | 1.0 s, 0.3 s | episode length; start of the metrics' steady part |
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz |

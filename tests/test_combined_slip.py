@@ -25,8 +25,10 @@ THETA = np.deg2rad(THETA_DEG)
 #: DESIGN §2.1 reference values, λp0 = 0.16.
 ALPHA_REF = [0.0, 0.09260, 0.14949, 0.16069, 0.13901, 0.08009, 0.0]
 SLIP_REF = [0.16, 0.13486, 0.06962, -0.01288, -0.08965, -0.14177, -0.16]
-#: Brush model (φ = 0.8, K_b = 1/λp0): the λ-Method pairs' direction errors at 30…150°.
-BRUSH_ERRORS_DEG = [4.5, 1.8, 5.7, 8.7, 5.6]
+#: Brush model (φ = 0.8, K_b = 1/λp0): the λ-Method pairs' direction errors at 30…150°
+#: (the issue's 4.5, 1.8, 5.7, 8.7, 5.6 ± 0.3°, recomputed to two decimals by an independent
+#: implementation; the force falls short of θ at 30° and 60°, beyond it at 90…150°).
+BRUSH_ERRORS_DEG = [-4.52, -1.84, 5.67, 8.69, 5.63]
 
 
 def tire(n, mu=1.0, lambda_p0=0.16, phi=0.8):
@@ -85,8 +87,8 @@ def test_brush_model_saturation_and_the_reference_direction_errors():
     slip, alpha = optimal_slip_pair(THETA, 0.16)
     fx, fy = brush_forces(slip, alpha, tire(7))
     assert np.all(workload(fx, fy, 1.0) >= 0.99)
-    errors = np.abs(direction_deg(fx, fy) - THETA_DEG)
-    np.testing.assert_allclose(errors[1:6], BRUSH_ERRORS_DEG, atol=0.3)
+    errors = direction_deg(fx, fy) - THETA_DEG
+    np.testing.assert_allclose(errors[1:6], BRUSH_ERRORS_DEG, atol=0.01)
 
 
 def test_brush_models_own_optimum_for_pure_braking_is_below_lambda_p0():
@@ -105,12 +107,16 @@ def test_combined_magic_formula_reduces_to_the_pure_curves_and_stays_on_the_fric
     fx, fy = magic_formula_forces(np.zeros_like(alpha), alpha, tire(29, mu=0.9, phi=0.8))
     np.testing.assert_allclose(fx, 0.0, atol=1e-15)
     np.testing.assert_allclose(fy, 0.9 * np.sin(1.65 * np.arctan(0.8 * magic_formula_stiffness(0.16) * np.tan(alpha))), atol=1e-12)
-    # Combined slip lowers each component and never exceeds μmax N.
+    # Combined slip lowers each component below its pure value, and the friction-circle cap
+    # binds only where both slips are large (about a tenth of this grid at φ = 0.8).
     grid_l, grid_a = np.meshgrid(np.linspace(-1, 1, 201), np.linspace(-0.35, 0.35, 71))
     fx, fy = magic_formula_forces(grid_l, grid_a, tire(1, mu=0.9, phi=0.8))
-    assert np.all(np.hypot(fx, fy) <= 0.9 + 1e-12)
     fx0, _ = magic_formula_forces(grid_l, 0 * grid_a, tire(1, mu=0.9))
-    assert np.all(np.abs(fx) <= np.abs(fx0) + 1e-12)
+    _, fy0 = magic_formula_forces(0 * grid_l, grid_a, tire(1, mu=0.9))
+    assert np.all(np.abs(fx) <= np.abs(fx0) + 1e-12) and np.all(np.abs(fy) <= np.abs(fy0) + 1e-12)
+    capped = np.isclose(np.hypot(fx, fy), 0.9, rtol=0, atol=1e-12) & (np.abs(grid_a) > 1e-9)  # α = 0: the pure peak
+    assert 0.01 < capped.mean() < 0.2
+    assert np.all(np.abs(grid_l[capped]) > 0.02) and np.all(np.abs(grid_a[capped]) > 0.02)
 
 
 @pytest.mark.parametrize("model", TIRE_MODELS)
@@ -136,6 +142,26 @@ def test_numerical_optimum_recovers_the_closed_form_on_the_lambda_method_model()
     np.testing.assert_allclose(value, 1.0, atol=1e-8)
     np.testing.assert_allclose(slip, SLIP_REF, atol=1e-4)
     np.testing.assert_allclose(alpha, ALPHA_REF, atol=1e-4)
+
+
+def test_numerical_optima_agree_with_a_brute_force_grid_at_the_parameter_edges():
+    """The searches cover |λ| ≤ 1 (a soft tire with a late peak), for every model."""
+    rng = np.random.default_rng(3)
+    lam, alpha = np.meshgrid(np.linspace(-1, 1, 801), np.linspace(0, 0.35, 141))
+    for model in TIRE_MODELS:
+        for lambda_p0, phi in ((0.5, 0.2), (0.02, 2.0), (0.16, 0.8)):
+            params = tire(1, lambda_p0=lambda_p0, phi=phi)
+            theta = rng.uniform(0, np.pi, 3)
+            _, _, value = best_slip_pair(model, theta, tire(3, lambda_p0=lambda_p0, phi=phi), 0.35)
+            fx, fy = tire_forces(model, lam, alpha, params)
+            for k, t in enumerate(theta):
+                brute = np.max(fx * np.cos(t) + fy * np.sin(t))
+                assert value[k] >= brute - 1e-6 and value[k] <= 1.0 + 1e-9
+            angles = np.array([[0.05, 0.2, 0.35]])
+            _, eta = best_slip_for_angle(model, angles, params, np.array([True]))
+            for k, a in enumerate(angles[0]):
+                fx, fy = tire_forces(model, np.linspace(0, 1, 4001), np.full(4001, a), params)
+                assert eta[0, k] >= np.max(np.where(fx > 0, np.hypot(fx, fy), 0.0)) - 1e-6
 
 
 @pytest.mark.parametrize("model", ["brush", "magic_formula"])

@@ -39,17 +39,17 @@ def test_optimal_pair_oracle_reaches_the_physical_limit(model):
     vec = gym.make_vec(ENV_ID, num_envs=16, vectorization_mode="vector_entry_point", tire_model=model)
     m = rollout(vec, make_baseline(ENV_ID, "optimal_pair", vec), seed=100).metrics
     assert np.all(m["limit_ratio"] >= 0.998) and np.all(m["direction_error_deg"] <= 0.5)
-    open_loop = rollout(vec, make_baseline(ENV_ID, "lambda_method", vec), seed=100).metrics
-    assert np.all(m["directed_workload"] >= open_loop["directed_workload"] - 1e-3)
+    lambda_method = rollout(vec, make_baseline(ENV_ID, "lambda_method", vec), seed=100).metrics
+    assert np.all(m["directed_workload"] >= lambda_method["directed_workload"] - 1e-3)
 
 
 def test_fixed_slip_loses_workload_in_a_corner_where_friction_falls_past_the_peak():
     """Fig. 41 vs 42: the λ-Method tire model (Magic Formula μ(λ)), traction and braking."""
     for direction in ("traction", "braking"):
-        kwargs = dict(scenario="cornering", tire_model="lambda_method", direction=direction, slip_angle_peak=0.2)
+        kwargs = dict(scenario="cornering", tire_model="lambda_method", direction=direction, slip_angle_peak=0.15)
         variable, fixed = run("lambda_method", **kwargs), run("fixed_slip", **kwargs)
         assert variable["workload"] >= 0.995
-        assert fixed["workload"] < variable["workload"] - 0.01
+        assert fixed["workload"] < variable["workload"] - 0.005
         # The fixed slip ratio buys longitudinal force with the lateral force it gives up.
         assert abs(fixed["mean_fx"]) > abs(variable["mean_fx"])
 

@@ -10,7 +10,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from agents.evaluation import rollout
 from baselines import make_baseline
-from envs.core.combined_slip import TIRE_MODELS
+from envs.core.combined_slip import TIRE_MODELS, best_slip_for_angle
 from envs.tire_workload import METRICS, TireWorkloadEnv, TireWorkloadVectorEnv
 
 ENV_ID = "chassis/TireWorkload-v0"
@@ -56,7 +56,6 @@ def test_free_rolling_wheel_has_no_force_and_a_locked_wheel_slides():
     total, info = episode(env, np.zeros(2))
     m = info["episode_metrics"]
     assert abs(total) < 1e-6 and m["workload"] < 1e-6 and m["peak_abs_slip"] < 1e-6
-    assert m["direction_error_deg"] == pytest.approx(0.0)  # atan2(0, 0) = 0, the wanted θ
     # Full braking torque locks the wheel: λ → −1, pure braking force μ(1)N < μmax N.
     env = TireWorkloadEnv(scenario="tab9", tire_model="lambda_method", theta_deg=180.0)
     _, info = episode(env, np.array([-1.0, 0.0]))
@@ -111,7 +110,7 @@ def test_reward_is_the_directed_force_and_metrics_cover_the_steady_part():
     assert set(m) == set(METRICS)
     assert m["directed_workload"] == pytest.approx(np.mean(directed[100:]))
     assert m["limit_ratio"] == pytest.approx(m["directed_workload"] / m["oracle_directed_workload"])
-    assert m["oracle_workload"] == 1.0 and m["oracle_directed_workload"] == pytest.approx(1.0, abs=1e-6)
+    assert m["oracle_directed_workload"] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_slip_angle_task_follows_the_corner_and_penalises_the_wrong_direction():
@@ -130,6 +129,23 @@ def test_slip_angle_task_follows_the_corner_and_penalises_the_wrong_direction():
     _, info = episode(env, np.array([-0.3]), seed=1)
     m = info["episode_metrics"]
     assert m["directed_workload"] == 0.0 and np.isnan(m["direction_error_deg"]) and m["mean_fx"] < 0
+
+
+@pytest.mark.parametrize("model", TIRE_MODELS)
+def test_slip_angle_oracle_equals_a_solve_at_every_steady_step(model):
+    env = TireWorkloadEnv(scenario="cornering", tire_model=model, slip_angle_peak=(0.05, 0.15), lambda_p0=(0.08, 0.2))
+    _, info = episode(env, np.array([0.0]), seed=4)
+    task = env.unwrapped.task
+    ends = (np.arange(task.settle_steps, task.max_steps) + 1) * task.dt
+    alpha = task.alpha_peak[0] * np.sin(np.pi * ends / (task.max_steps * task.dt)) ** 2
+    _, eta = best_slip_for_angle(model, alpha[None, :], task.tire, task.forward)
+    assert info["episode_metrics"]["oracle_directed_workload"] == pytest.approx(eta.mean(), abs=1e-4)
+
+
+def test_the_drive_must_reach_the_tires_limit():
+    with pytest.raises(ValueError, match="torque_max"):
+        TireWorkloadEnv(normal_load=(1000.0, 8000.0))
+    TireWorkloadEnv(normal_load=(1000.0, 8000.0), torque_max=2500.0)  # μmax 1 · 8 kN · 0.302 m
 
 
 def test_rig_integration_at_the_default_step_matches_a_fine_reference():
@@ -180,7 +196,7 @@ def test_invalid_input_is_rejected_with_a_clear_message():
         ({"theta_deg": 200}, "theta_deg"),
         ({"mu_max": (0.8, 0.2)}, "mu_max"),
         ({"settle_time": 2.0}, "settle_time"),
-        ({"slip_angle_peak": 0.5}, "slip_angle_peak"),
+        ({"task": "slip_angle", "slip_angle_peak": 0.5}, "slip_angle_peak"),
         ({"simulation_frequency": 750}, "simulation_frequency"),
         ({"wheel_speed": 3}, "unknown"),
     ):

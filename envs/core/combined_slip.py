@@ -21,7 +21,9 @@ Three tire truths, each a pure batched function of (λ, α) and per-row paramete
   with the longitudinal peak at λp0 and the lateral curve the longitudinal one with slip
   stiffness φ·B in tan α ([assumed], the brush model's C_y = φ C_x). The weighting
   coefficients are the combined-slip set of the CommonRoad vehicle models (vehicle 2);
-  the camber and asymmetry shifts are left out, so the tire is symmetric in α.
+  the camber and asymmetry shifts are left out, so the tire is symmetric in α. Like the
+  brush model here it is evaluated at the thesis' λ where PAC2002 has κ (κ = λ/(1 − λ) when
+  driving; the two agree to first order) [assumed].
 
 `optimal_slip_pair` is the λ-Method's closed-form (λ, α) for a force direction θ (eqs.
 5-1..5-9) and `lambda_method_slip_for_angle` its slip ratio for a given slip angle (the
@@ -36,11 +38,9 @@ from typing import Callable
 
 import numpy as np
 
-from envs.core.tires import magic_formula, magic_formula_stiffness
+from envs.core.tires import MF_SHAPE, magic_formula, magic_formula_stiffness
 
 TIRE_MODELS = ("lambda_method", "brush", "magic_formula")
-#: Shape factor C of every pure Magic Formula curve here (DESIGN §2.1: C = 1.65, E = 0).
-SHAPE = 1.65
 #: Slip ratio floor near a locked wheel, where the brush model divides by 1 + λ.
 LOCKED_MARGIN = 1e-6
 
@@ -82,36 +82,31 @@ class CombinedSlipCoefficients:
 PAC2002 = CombinedSlipCoefficients()
 
 
-def _mf_stiffness(lambda_p0: np.ndarray) -> np.ndarray:
-    """B of the pure curve with its peak at λp0 (C = SHAPE, E = 0), batched."""
-    return np.tan(np.pi / (2.0 * SHAPE)) / lambda_p0
+def _slip_velocity(slip: np.ndarray, slip_angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """V⃗_w − V⃗ in the wheel frame per unit of the larger speed; its length is the combined slip.
 
-
-def lambda_method_forces(slip: np.ndarray, slip_angle: np.ndarray, tire: TireParams) -> tuple[np.ndarray, np.ndarray]:
-    """(f_x, f_y) of the λ-Method tire model (eqs. 2-15..2-19).
-
-    The slip velocity is written per unit of the larger speed so no branch divides by zero:
-    driving (λ ≥ 0, K = 1/(1 − λ)): (V⃗_w − V⃗)/|V_w| = (1 − (1 − λ) cos α, (1 − λ) sin α),
-    whose length is A/K; braking (K = 1 + λ): (V⃗_w − V⃗)/|V| = (1 + λ − cos α, sin α), length A.
-    Both lengths are the combined slip |λ|.
+    Driving (λ ≥ 0, K = 1/(1 − λ)): (V⃗_w − V⃗)/|V_w| = (1 − (1 − λ) cos α, (1 − λ) sin α), of
+    length A/K; braking (K = 1 + λ): (V⃗_w − V⃗)/|V| = (1 + λ − cos α, sin α), of length A
+    (eqs. 2-16..2-18). Written this way no branch divides by zero.
     """
     driving = slip >= 0.0
-    cos_a, sin_a = np.cos(slip_angle), np.sin(slip_angle)
+    cos_a = np.cos(slip_angle)
     scale = np.where(driving, 1.0 - slip, 1.0)
-    dx = np.where(driving, 1.0 - scale * cos_a, 1.0 + slip - cos_a)
-    dy = scale * sin_a
-    combined = np.maximum(np.hypot(dx, dy), 1e-12)
-    mu, _ = magic_formula(combined, tire.mu_max, _mf_stiffness(tire.lambda_p0), SHAPE, 0.0)
-    ratio = mu / combined  # finite at zero slip: the curve's initial slope
-    return ratio * dx, ratio * dy
+    return np.where(driving, 1.0 - scale * cos_a, 1.0 + slip - cos_a), scale * np.sin(slip_angle)
 
 
 def combined_slip_magnitude(slip: np.ndarray, slip_angle: np.ndarray) -> np.ndarray:
     """The λ-Method's combined slip |λ| = A/K (K ≥ 1) or A (K < 1) (eqs. 2-16..2-18)."""
-    driving = slip >= 0.0
-    scale = np.where(driving, 1.0 - slip, 1.0)
-    dx = np.where(driving, 1.0 - scale * np.cos(slip_angle), 1.0 + slip - np.cos(slip_angle))
-    return np.hypot(dx, scale * np.sin(slip_angle))
+    return np.hypot(*_slip_velocity(slip, slip_angle))
+
+
+def lambda_method_forces(slip: np.ndarray, slip_angle: np.ndarray, tire: TireParams) -> tuple[np.ndarray, np.ndarray]:
+    """(f_x, f_y) of the λ-Method tire model: μ(|λ|) along V⃗_w − V⃗ (eqs. 2-15..2-19)."""
+    dx, dy = _slip_velocity(slip, slip_angle)
+    combined = np.maximum(np.hypot(dx, dy), 1e-12)
+    mu, _ = magic_formula(combined, tire.mu_max, magic_formula_stiffness(tire.lambda_p0), MF_SHAPE, 0.0)
+    ratio = mu / combined  # finite at zero slip: the curve's initial slope
+    return ratio * dx, ratio * dy
 
 
 def brush_forces(slip: np.ndarray, slip_angle: np.ndarray, tire: TireParams) -> tuple[np.ndarray, np.ndarray]:
@@ -148,14 +143,15 @@ def magic_formula_forces(
     B_yκ = r_by1 cos(atan(r_by2 tan α)) (PAC2002 without shifts).
     """
     tan_a = np.tan(slip_angle)
-    b = _mf_stiffness(tire.lambda_p0)
-    fx0 = tire.mu_max * np.sin(SHAPE * np.arctan(b * slip))
-    fy0 = tire.mu_max * np.sin(SHAPE * np.arctan(tire.phi * b * tan_a))
+    b = magic_formula_stiffness(tire.lambda_p0)
+    fx0, _ = magic_formula(slip, tire.mu_max, b, MF_SHAPE, 0.0)
+    fy0, _ = magic_formula(tan_a, tire.mu_max, tire.phi * b, MF_SHAPE, 0.0)
     g_xa = _weighting(coeffs.r_bx1 * np.cos(np.arctan(coeffs.r_bx2 * slip)), tan_a, coeffs.r_cx1, coeffs.r_ex1)
     g_yk = _weighting(coeffs.r_by1 * np.cos(np.arctan(coeffs.r_by2 * tan_a)), slip, coeffs.r_cy1, coeffs.r_ey1)
     fx, fy = fx0 * g_xa, fy0 * g_yk
-    # The weights alone let the resultant exceed μmax by up to 5 % (φ = 0.8) in combined
-    # slip with these pure curves; Coulomb's limit caps it on the friction circle.
+    # The weights alone let the resultant exceed μmax in combined slip with these pure
+    # curves (by up to 4.7 % at φ = 0.8, 14 % at φ = 2); Coulomb's limit caps it on the
+    # friction circle.
     cap = np.minimum(1.0, tire.mu_max / np.maximum(np.hypot(fx, fy), 1e-12))
     return fx * cap, fy * cap
 
@@ -175,6 +171,11 @@ def tire_forces(model: str, slip: np.ndarray, slip_angle: np.ndarray, tire: Tire
 def workload(fx: np.ndarray, fy: np.ndarray, mu_max: np.ndarray) -> np.ndarray:
     """Tire workload η = |F| / (μmax N) (eq. 2-19)."""
     return np.hypot(fx, fy) / mu_max
+
+
+def directed_workload(fx: np.ndarray, fy: np.ndarray, theta: np.ndarray, mu_max: np.ndarray) -> np.ndarray:
+    """The force component along direction θ over μmax N: at most 1, 1 only on the limit at θ."""
+    return (fx * np.cos(theta) + fy * np.sin(theta)) / mu_max
 
 
 def coasting_direction(lambda_p0: np.ndarray | float) -> np.ndarray:
@@ -213,8 +214,10 @@ def lambda_method_slip_for_angle(slip_angle: np.ndarray, lambda_p0: np.ndarray |
 
     Solving A/K = λp0 (driving) or A = λp0 (braking) for K at fixed α gives
     traction λ = 1 − (cos α − r), braking λ = cos α − r − 1, r = sqrt(λp0² − sin² α).
-    Beyond |sin α| = λp0 the lateral slip alone exceeds λp0; r = 0 then picks the least
-    combined slip (the slip velocity purely lateral), continuous with the formula.
+    Beyond |sin α| = λp0 the lateral slip alone exceeds λp0 and the thesis' method has no
+    answer; r = 0 then picks the least combined slip, continuous with the formula. In braking
+    that point's slip velocity is purely lateral (f_x = 0: no braking force at all); in
+    traction it is perpendicular to V⃗ (the force at 90° − α).
     """
     alpha = np.abs(np.asarray(slip_angle, dtype=np.float64))
     lp0 = np.asarray(lambda_p0, dtype=np.float64)
@@ -243,23 +246,25 @@ OPTIMUM_TOLERANCE = 1e-9
 class _RingSearch:
     """Best direction on rings |(λ, α)| = ρ: P(ρ) = max over ψ of p(ρ cos ψ, ρ sin ψ).
 
-    α = ρ sin ψ ≥ 0 (θ ∈ [0, π] needs no negative slip angle); points with |λ| > slip_max or
-    α > slip_angle_max are out of reach. ψ: a 91-point grid on [0, π] and six rounds of 7
+    α = ρ sin ψ ≥ 0 (θ ∈ [0, π] needs no negative slip angle); points beyond |λ| ≤ slip_max,
+    α ≤ slip_angle_max are projected onto that box. ψ: a 91-point grid on [0, π] and six rounds of 7
     points at a third of the spacing (final spacing 5e-5 rad).
     """
 
     def __init__(self, model: str, theta: np.ndarray, tire: TireParams, slip_angle_max: float, slip_max: float):
         self.model, self.slip_angle_max, self.slip_max = model, slip_angle_max, slip_max
-        self.cos_t, self.sin_t = np.cos(theta)[:, None, None], np.sin(theta)[:, None, None]
+        self.theta = theta[:, None, None]
         col = tire.column()
         self.tire = TireParams(col.mu_max[..., None], col.lambda_p0[..., None], col.phi[..., None])
 
+    def point(self, rho: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(λ, α) of ring point (ρ, ψ), projected onto the reachable box so that the box's
+        edges (a binding steering range, say) are searched exactly."""
+        return np.clip(rho * np.cos(psi), -self.slip_max, self.slip_max), np.minimum(rho * np.sin(psi), self.slip_angle_max)
+
     def value(self, rho: np.ndarray, psi: np.ndarray) -> np.ndarray:
-        slip, alpha = rho * np.cos(psi), rho * np.sin(psi)
-        fx, fy = tire_forces(self.model, slip, alpha, self.tire)
-        p = (fx * self.cos_t + fy * self.sin_t) / self.tire.mu_max
-        reachable = (np.abs(slip) <= self.slip_max + 1e-12) & (alpha <= self.slip_angle_max + 1e-12)
-        return np.where(reachable, p, -np.inf)
+        fx, fy = tire_forces(self.model, *self.point(rho, psi), self.tire)
+        return directed_workload(fx, fy, self.theta, self.tire.mu_max)
 
     def best(self, rho: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(P, ψ*) for rings rho (N, R): both (N, R)."""
@@ -311,7 +316,7 @@ def _least_optimal(fn: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, row
 
 
 def best_slip_pair(
-    model: str, theta: np.ndarray, tire: TireParams, slip_angle_max: float, slip_max: float = 0.6
+    model: str, theta: np.ndarray, tire: TireParams, slip_angle_max: float, slip_max: float = 1.0
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Numerically optimal (λ, α) of `model` for force directions θ (N,) in [0, π].
 
@@ -325,7 +330,8 @@ def best_slip_pair(
     radii = np.linspace(0.0, np.hypot(slip_max, slip_angle_max), 61)
     rho, _ = _least_optimal(lambda r: rings.best(r)[0], radii, theta.shape[0])
     p, psi = (x[:, 0] for x in rings.best(rho[:, None]))
-    return rho * np.cos(psi), rho * np.sin(psi), p
+    slip, alpha = rings.point(rho, psi)
+    return slip, alpha, p
 
 
 def direction_constrained_workload(fx: np.ndarray, fy: np.ndarray, mu_max: np.ndarray, forward: np.ndarray) -> np.ndarray:
@@ -335,7 +341,7 @@ def direction_constrained_workload(fx: np.ndarray, fy: np.ndarray, mu_max: np.nd
 
 
 def best_slip_for_angle(
-    model: str, slip_angle: np.ndarray, tire: TireParams, forward: np.ndarray, slip_max: float = 0.6
+    model: str, slip_angle: np.ndarray, tire: TireParams, forward: np.ndarray, slip_max: float = 1.0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Numerically best slip ratio of `model` at slip angles (N, G): the least |λ| that
     maximises the workload η with the longitudinal force forward (traction, λ ≥ 0) or

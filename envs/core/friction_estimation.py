@@ -46,13 +46,11 @@ from envs.core import rng
 from envs.core.presets import VehicleParams
 from envs.core.roads import RoadBatch
 from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import magic_formula, magic_formula_stiffness, slip_ratio, wheel_speed_for_slip
+from envs.core.tires import MF_SHAPE, magic_formula, magic_formula_stiffness, slip_ratio, wheel_speed_for_slip
 
 FRONT, REAR = 0, 1
 #: Start of the first segment [m]: the first estimate also covers the road behind the run.
 BEHIND_START = -1000.0
-#: Shape factor C of the tire curve the estimator assumes when it locates friction edges.
-MF_SHAPE = 1.65
 
 
 @dataclass(frozen=True)
@@ -233,7 +231,7 @@ def estimate_friction_map(
     sweep_of_sample = (np.arange(n_steps) * s.dt * s.frequency).astype(np.int64)
     # The curve shape the estimator assumes (the car's nominal tire: Magic Formula, peak at λp0).
     b = magic_formula_stiffness(vehicle.lambda_p0 if lambda_p0 is None else lambda_p0)
-    shape = magic_formula(np.maximum(sample_slip, 0.0), 1.0, b, MF_SHAPE, 0.0)[0]
+    shape = magic_formula(np.maximum(sample_slip, 0.0), 1.0, b, MF_SHAPE, 0.0)[0]  # the tire shape it assumes
     samples = (sample_position, sample_mu, shape, sweep_of_sample)
     estimated = _segments(peak_position, run_end, np.where(slow, -np.inf, peak), samples, s.edge_threshold)
     return EstimatedMap(*estimated, {k: np.stack(val) for k, val in traces.items()}), streams

@@ -18,7 +18,7 @@ from typing import Sequence, Union
 
 import numpy as np
 
-from envs.core.tires import burckhardt, burckhardt_peak, magic_formula, magic_formula_stiffness
+from envs.core.tires import MF_SHAPE, burckhardt, burckhardt_peak, magic_formula, magic_formula_stiffness
 
 MU_MAX, SLIP_PEAK, MF_D, MF_B, MF_C, MF_E, BK_C1, BK_C2, BK_C3 = range(9)
 N_SURFACE_PARAMS = 9
@@ -50,9 +50,9 @@ def burckhardt_surface(name: str, c1: float, c2: float, c3: float) -> Surface:
     return Surface(name, (mu_peak, slip_peak, 0.0, 0.0, 0.0, 0.0, c1, c2, c3))
 
 
-def magic_formula_surface(mu_max: float, lambda_p0: float, c: float = 1.65, name: str = "") -> Surface:
+def magic_formula_surface(mu_max: float, lambda_p0: float, c: float = MF_SHAPE, name: str = "") -> Surface:
     """A Magic Formula surface (E = 0) with peak μmax at slip λp0 (C = 1.65 as in DESIGN §2.1)."""
-    b = magic_formula_stiffness(lambda_p0, c)
+    b = float(magic_formula_stiffness(lambda_p0, c))
     label = name or f"mu={mu_max:g}"
     return Surface(label, (mu_max, lambda_p0, mu_max, b, c, 0.0, 0.0, 0.0, 0.0))
 

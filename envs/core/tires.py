@@ -14,6 +14,9 @@ import numpy as np
 #: (a wheel spinning at 0.1 m/s on a car at rest has λ = 1) and is below every speed the
 #: environments start from.
 SLIP_SPEED_FLOOR = 0.1
+#: Shape factor C of the Magic Formula curves of DESIGN §2.1 (C = 1.65, E = 0: λp0 = 0.16 at
+#: B = 8.777).
+MF_SHAPE = 1.65
 
 
 def _slip_terms(wheel_speed: np.ndarray, vehicle_speed: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -82,9 +85,9 @@ def magic_formula(
     return mu, dmu
 
 
-def magic_formula_stiffness(lambda_p0: float, c: float = 1.65) -> float:
-    """B that puts the Magic Formula's peak (E = 0) at slip λp0: B = tan(π/(2C)) / λp0."""
-    return float(np.tan(np.pi / (2.0 * c)) / lambda_p0)
+def magic_formula_stiffness(lambda_p0: np.ndarray | float, c: float | None = None) -> np.ndarray | float:
+    """B that puts the Magic Formula's peak (E = 0) at slip λp0: B = tan(π/(2C)) / λp0 (batched)."""
+    return np.tan(np.pi / (2.0 * (MF_SHAPE if c is None else c))) / lambda_p0
 
 
 def burckhardt(
