@@ -3,21 +3,18 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from envs.minimum_time import METRICS, PREVIEW_DISTANCES, MinimumTimeEnv, MinimumTimeVectorEnv
+from env_checks import assert_passes_env_checkers
 
 ENV_ID = "chassis/MinimumTime-v0"
 
 
 @pytest.mark.parametrize("kwargs", [{"scenario": "tab7"}, {"prior_map": "true", "speed_noise_std": 0.05, "accel_noise_std": 0.2}])
 def test_env_checkers(kwargs):
-    env = gym.make(ENV_ID, **kwargs)
-    check_env(env.unwrapped, skip_render_check=True)
-    sb3_check_env(MinimumTimeEnv(**kwargs), warn=True)
+    assert_passes_env_checkers(ENV_ID, MinimumTimeEnv, kwargs)
 
 
 def test_registration_and_vector_entry_point():

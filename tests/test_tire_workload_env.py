@@ -3,24 +3,21 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from agents.evaluation import rollout
 from baselines import make_baseline
 from envs.core.combined_slip import TIRE_MODELS, best_slip_for_angle
 from envs.tire_workload import METRICS, TireWorkloadEnv, TireWorkloadVectorEnv
+from env_checks import assert_passes_env_checkers
 
 ENV_ID = "chassis/TireWorkload-v0"
 
 
 @pytest.mark.parametrize("kwargs", [{}, {"task": "slip_angle", "tire_model": "brush", "speed_noise_std": 0.05, "slip_angle_noise_std": 0.002}])
 def test_env_checkers(kwargs):
-    env = gym.make(ENV_ID, **kwargs)
-    check_env(env.unwrapped, skip_render_check=True)
-    sb3_check_env(TireWorkloadEnv(**kwargs), warn=True)
+    assert_passes_env_checkers(ENV_ID, TireWorkloadEnv, kwargs)
 
 
 def test_registration_spaces_and_render():

@@ -3,22 +3,19 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from envs.core.roads import SURFACES
 from envs.traction import METRICS, TractionEnv, TractionVectorEnv
+from env_checks import assert_passes_env_checkers
 
 ENV_ID = "chassis/Traction-v0"
 
 
 @pytest.mark.parametrize("kwargs", [{}, {"scenario": "tab15"}, {"speed_noise_std": 0.05, "accel_noise_std": 0.2}])
 def test_env_checkers(kwargs):
-    env = gym.make(ENV_ID, **kwargs)
-    check_env(env.unwrapped, skip_render_check=True)
-    sb3_check_env(TractionEnv(**kwargs), warn=True)
+    assert_passes_env_checkers(ENV_ID, TractionEnv, kwargs)
 
 
 def test_registration_forms_and_vector_modes():
