@@ -185,8 +185,7 @@ class TireWorkloadTask:
         cfg = self.config
         self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
         self.theta[index] = np.deg2rad(draw(cfg["theta_deg"], u[:, 0]))
-        wanted = {"traction": np.ones(len(index), bool), "braking": np.zeros(len(index), bool)}
-        self.forward[index] = wanted.get(cfg["direction"], u[:, 1] < 0.5)
+        self.forward[index] = (u[:, 1] < 0.5) if cfg["direction"] == "random" else cfg["direction"] == "traction"
         self.alpha_peak[index] = draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
         self.speed[index] = draw(cfg["speed"], u[:, 4])
         self.load[index] = draw(cfg["normal_load"], u[:, 5])
