@@ -7,6 +7,7 @@ from typing import Any
 from baselines.bang_bang import BangBang, BangBangEstimated, BangBangTrueMap, BangBangUniform
 from baselines.base import Controller
 from baselines.slip_control import FullThrottle, SlipRatioControl, SlipRatioControlOracle
+from baselines.stick_slip import PID, Adaptive, AdaptiveNoPE
 from baselines.tire_workload import FixedSlip, LambdaMethod, OptimalPair
 
 #: Baselines per env id: name → class built as cls(vector_env). A class may set
@@ -29,6 +30,11 @@ BASELINES: dict[str, dict[str, type]] = {
         "lambda_method": LambdaMethod,
         "fixed_slip": FixedSlip,
         "optimal_pair": OptimalPair,
+    },
+    "chassis/StickSlip-v0": {
+        "adaptive": Adaptive,
+        "adaptive_no_pe": AdaptiveNoPE,
+        "pid": PID,
     },
 }
 

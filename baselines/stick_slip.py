@@ -26,8 +26,11 @@ closed-loop natural frequency ω_n = sqrt(kλ/m̂₀): K_i = kλ ω_n/10.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+from envs.stick_slip import ACCEL_SCALE, ERROR_DECADES, ERROR_UNIT, VELOCITY_DECADES, VELOCITY_UNIT, log_unscale
 
 
 @dataclass(frozen=True)
@@ -115,3 +118,57 @@ class PIDLaw:
     def control(self, error: np.ndarray, error_rate: np.ndarray, accel_ref: np.ndarray, velocity: np.ndarray, dt: float) -> np.ndarray:
         self.integral = self.integral + dt * error
         return self.kp * error + self.kd * error_rate + self.ki * self.integral + self.mass * accel_ref
+
+
+class _PositioningController:
+    """Env-facing wrapper: decodes the StickSlip-v0 observation into physical signals, runs a
+    batched law, returns the force as a fraction of the env's force limit."""
+
+    name = ""
+    privileged = False
+
+    def __init__(self, env: Any, law: Any):
+        self.law = law
+        self.dt = env.dt
+        self.force_limit = env.config["force_limit"]
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        self.law.reset(num_envs)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        self.law.clear(done)
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float64)
+        error = log_unscale(obs[:, 0], ERROR_UNIT, ERROR_DECADES)
+        error_rate = log_unscale(obs[:, 1], VELOCITY_UNIT, VELOCITY_DECADES)
+        velocity = log_unscale(obs[:, 5], VELOCITY_UNIT, VELOCITY_DECADES)
+        force = self.law.control(error, error_rate, obs[:, 4] * ACCEL_SCALE, velocity, self.dt)
+        return np.clip(force / self.force_limit, -1.0, 1.0)[:, None]
+
+
+class Adaptive(_PositioningController):
+    """The paper's adaptive friction compensation (eqs. 11–21), gains eq. 37, Table 2 starts."""
+
+    name = "adaptive"
+
+    def __init__(self, env: Any, gains: AdaptiveGains = AdaptiveGains()):
+        super().__init__(env, AdaptiveLaw(gains))
+
+
+class AdaptiveNoPE(_PositioningController):
+    """The same without the nonlinear term k_d P(E) (the paper's ablation)."""
+
+    name = "adaptive_no_pe"
+
+    def __init__(self, env: Any, gains: AdaptiveGains = AdaptiveGains()):
+        super().__init__(env, AdaptiveLaw(gains, nonlinear_term=False))
+
+
+class PID(_PositioningController):
+    """PID with acceleration feed-forward, tuned by the rule in the module docstring."""
+
+    name = "pid"
+
+    def __init__(self, env: Any, gains: AdaptiveGains = AdaptiveGains(), integral_ratio: float = 0.1):
+        super().__init__(env, PIDLaw(gains, integral_ratio))

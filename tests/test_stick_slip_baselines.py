@@ -1,0 +1,50 @@
+"""Jeon-2000 reference behaviour of the StickSlip-v0 baselines (DESIGN §2.5): the paper's
+reference (eq. 36) at its 0.1 ms control period (`scenario="paper"`)."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agents.evaluation import rollout
+from baselines import make_baseline
+from baselines.stick_slip import AdaptiveGains, AdaptiveLaw
+
+ENV_ID = "chassis/StickSlip-v0"
+DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]
+
+
+@pytest.fixture(scope="module")
+def paper():
+    results = {}
+    for name in ("adaptive", "adaptive_no_pe", "pid"):
+        vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", scenario="paper")
+        metrics = rollout(vec, make_baseline(ENV_ID, name, vec), seed=0).metrics
+        results[name] = np.array([metrics[key][0] for key in DWELLS])
+    return results
+
+
+def test_adaptive_dwell_error_falls_over_successive_dwells(paper):
+    dwell = paper["adaptive"]
+    assert np.all(np.diff(dwell) < 0)
+    assert dwell[-1] < 3.0  # µm (paper reconstruction: 6.1 → 3.4 → 2.2 → 1.6 µm)
+
+
+def test_adaptive_ends_at_least_five_times_below_pid(paper):
+    assert paper["adaptive"][-1] * 5 <= paper["pid"][-1]
+    assert 20.0 < paper["pid"][-1] < 200.0  # the paper's well-tuned PID holds ~60 µm
+
+
+def test_the_nonlinear_term_lowers_the_dwell_error(paper):
+    assert np.all(paper["adaptive"] < paper["adaptive_no_pe"])
+
+
+def test_adaptive_law_validates_and_resets_rows():
+    with pytest.raises(ValueError, match="exponent"):
+        AdaptiveLaw(AdaptiveGains(exponent=1.5))
+    law = AdaptiveLaw()
+    law.reset(2)
+    law.control(np.array([1e-3, 1e-3]), np.zeros(2), np.zeros(2), np.zeros(2), 1e-3)
+    assert law.estimates["kd"][0] > 0
+    law.clear(np.array([True, False]))
+    assert law.estimates["kd"][0] == 0.0 and law.estimates["kd"][1] > 0
+    assert law.estimates["mass"][0] == AdaptiveGains().mass0

@@ -1,0 +1,125 @@
+"""chassis/StickSlip-v0: API contracts, references, metrics, vectorisation, validation."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from envs.stick_slip import METRIC_NAMES, StickSlipEnv, StickSlipVectorEnv, log_scale, log_unscale
+from env_checks import assert_passes_env_checkers
+
+ENV_ID = "chassis/StickSlip-v0"
+
+
+@pytest.mark.parametrize("kwargs", [{"scenario": "step"}, {"friction_model": "karnopp", "disturbance_noise": 0.1, "position_noise_std": 1e-7}])
+def test_env_checkers(kwargs):
+    assert_passes_env_checkers(ENV_ID, StickSlipEnv, kwargs)
+
+
+def test_registration_spaces_and_render():
+    assert isinstance(gym.make("envs:chassis/StickSlip-v0").unwrapped, StickSlipEnv)
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    assert isinstance(vec, StickSlipVectorEnv)
+    assert vec.single_action_space.shape == (1,) and vec.single_observation_space.shape == (7,)
+    env = gym.make(ENV_ID, render_mode="rgb_array", scenario="step")
+    env.reset(seed=0)
+    for _ in range(30):
+        env.step([0.01])
+    frame = env.render()
+    assert frame.ndim == 3 and frame.std() > 10
+
+
+def test_log_scaling_round_trips_and_resolves_micrometres():
+    x = np.array([-1.0, -1e-3, -1e-6, 0.0, 3e-7, 1e-6, 2e-5, 0.5])
+    np.testing.assert_allclose(log_unscale(log_scale(x, 1e-6, 6.0), 1e-6, 6.0), x, rtol=1e-9, atol=1e-18)
+    assert log_scale(np.array([1e-6]), 1e-6, 6.0)[0] == pytest.approx(np.log10(2) / 6)
+    assert log_scale(np.array([1.0]), 1e-6, 6.0)[0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_no_control_leaves_the_mass_at_rest_and_the_metrics_measure_the_reference():
+    env = StickSlipEnv(scenario="step", moves=2)
+    env.reset(seed=3)
+    task = env.unwrapped.task
+    lengths = task.moves[0, :2, 2].copy()
+    total = 0.0
+    while True:
+        _, reward, terminated, truncated, info = env.step(np.zeros(1))
+        total += reward
+        if terminated or truncated:
+            break
+    m = info["episode_metrics"]
+    assert set(m) == set(METRIC_NAMES)
+    assert abs(task.state.position[0]) < 1e-12  # no force, no motion
+    assert m["dwell_1_error_um"] == pytest.approx(abs(lengths[0]) * 1e6, rel=1e-6)
+    assert m["dwell_2_error_um"] == pytest.approx(abs(lengths.sum()) * 1e6, rel=1e-6)
+    assert np.isnan(m["dwell_3_error_um"]) and m["final_dwell_error_um"] == m["dwell_2_error_um"]
+    assert m["control_effort"] == 0.0
+    assert task.steps[0] * env.unwrapped.dt == pytest.approx(task.moves[0, 2, 0], abs=1e-3)  # the next slot starts after the last dwell
+    assert info["reward_error"] == pytest.approx(-np.log10(1 + abs(lengths.sum()) / 1e-6) / 6, rel=1e-6)
+
+
+def test_force_moves_the_mass_and_effort_is_penalised():
+    env = StickSlipEnv(scenario="step", effort_weight=0.01)
+    env.reset(seed=0)
+    for _ in range(20):
+        _, _, _, _, info = env.step(np.array([0.1]))  # 10 N ≫ F_s
+    assert env.unwrapped.task.state.velocity[0] > 0.05
+    assert info["reward_effort"] == pytest.approx(-0.01 * 0.1**2)
+
+
+def test_vector_sub_env_equals_single_env_step_by_step():
+    kwargs = dict(scenario="step", moves=1, move_duration=0.02, dwell_time=0.03, disturbance_noise=0.2, position_noise_std=1e-7, mass=(0.5, 2.0))
+    n, seed = 3, 5
+    vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [StickSlipEnv(**kwargs) for _ in range(n)]
+    obs, _ = vec.reset(seed=seed)
+    for i, env in enumerate(singles):
+        np.testing.assert_array_equal(obs[i], env.reset(seed=seed + i)[0])
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(160):
+        action = rng.uniform(-0.05, 0.05, (n, 1))
+        obs, reward, terminated, truncated, info = vec.step(action)
+        for i, env in enumerate(singles):
+            o, r, te, tr, inf = env.step(action[i])
+            if te or tr:
+                ends += 1
+                for key, value in inf["episode_metrics"].items():
+                    np.testing.assert_equal(info["final_info"]["episode_metrics"][key][i], value)
+                o, _ = env.reset()
+            np.testing.assert_array_equal(obs[i], o)
+            assert reward[i] == r and truncated[i] == tr
+    assert ends >= 2 * n
+
+
+def test_invalid_input_is_rejected_with_a_clear_message():
+    for kwargs, words in (
+        ({"friction_model": "dahl"}, "friction_model"),
+        ({"reference": "sine"}, "reference"),
+        ({"static": 0.5}, "static"),
+        ({"moves": 0}, "moves"),
+        ({"simulation_frequency": 1500}, "simulation_frequency"),
+        ({"stiffness": 1.0}, "unknown"),
+    ):
+        with pytest.raises(ValueError, match=words):
+            StickSlipEnv(**kwargs)
+    env = StickSlipEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.array([np.inf]))
+
+
+@settings(max_examples=12, deadline=None)
+@given(model=st.sampled_from(["lugre", "karnopp"]), edge=st.sampled_from([0, 1]), seed=st.integers(0, 2**31))
+def test_no_nan_at_the_parameter_edges(model, edge, seed):
+    ranges = {"mass": (0.01, 100.0), "sigma0": (1e2, 1e8), "sigma1": (0.0, 1e5), "sigma2": (0.0, 100.0), "stribeck_velocity": (1e-6, 1.0)}
+    kwargs = {key: value[edge] for key, value in ranges.items()}
+    env = StickSlipEnv(scenario="step", friction_model=model, coulomb=1.0, static=(1.5, 100.0)[edge], **kwargs)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(300):
+        obs, reward, _, _, _ = env.step(rng.choice([-1.0, 1.0], 1) * rng.uniform(0, 1))
+        state = env.unwrapped.task.state
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        assert np.isfinite(state.position[0]) and np.isfinite(state.velocity[0]) and np.isfinite(state.bristle[0])
