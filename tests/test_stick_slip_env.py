@@ -123,3 +123,38 @@ def test_no_nan_at_the_parameter_edges(model, edge, seed):
         state = env.unwrapped.task.state
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
         assert np.isfinite(state.position[0]) and np.isfinite(state.velocity[0]) and np.isfinite(state.bristle[0])
+
+
+def explicit_paper_run(control_dt: float = 1e-3, dt: float = 1e-6) -> float:
+    """RMS tracking error [µm] of the PID on eq. 36, the LuGre plant integrated by explicit
+    Euler at 1 µs (pure Python floats), errors sampled at the control instants like the env."""
+    from baselines.stick_slip import PIDLaw
+    from envs.core.positioning import paper_moves, reference
+
+    law, moves = PIDLaw(), paper_moves()[None]
+    law.reset(1)
+    s0, s1, s2, fc, fs, vs = 1e5, np.sqrt(1e5), 0.4, 1.0, 1.5, 0.001
+    x = v = z = 0.0
+    steps, substeps, square_sum = int(round(16.0 / control_dt)), int(round(control_dt / dt)), 0.0
+    for i in range(steps):
+        x_ref, v_ref, a_ref, _ = reference(moves, np.array([i * control_dt]))
+        u = float(law.control(x_ref - x, v_ref - v, a_ref, np.array([v]), control_dt)[0])
+        for _ in range(substeps):
+            g = fc + (fs - fc) * np.exp(-((v / vs) ** 2))
+            z_rate = v - s0 * abs(v) * z / g
+            friction = s0 * z + s1 * z_rate + s2 * v
+            x, v, z = x + dt * v, v + dt * (u - friction), z + dt * z_rate
+        x_next = reference(moves, np.array([(i + 1) * control_dt]))[0][0]
+        square_sum += (x_next - x) ** 2
+    return float(np.sqrt(square_sum / steps)) * 1e6
+
+
+def test_integration_at_the_default_substep_matches_a_fine_explicit_reference():
+    """The paper reference under the PID at the default 1 kHz control: the exact-bristle
+    scheme at 0.1 ms against explicit Euler at 1 µs, RMS tracking error within 1 %."""
+    from agents.evaluation import rollout
+    from baselines import make_baseline
+
+    vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", reference="paper")
+    rms = rollout(vec, make_baseline(ENV_ID, "pid", vec), seed=0).metrics["rms_error_um"][0]
+    assert rms == pytest.approx(explicit_paper_run(), rel=0.01)
