@@ -2,8 +2,9 @@
 
 `rollout` runs one episode per sub-env of a native vector env, seeded seed, seed+1, …, so two
 controllers evaluated with the same seed face identical episodes (same surfaces, patches,
-start speeds and sensor noise). It returns the env's reward-independent episode metrics and,
-optionally, per-step traces for plots.
+start speeds and sensor noise). It returns the env's reward-independent episode metrics (plus any a
+controller reports itself through an optional `episode_metrics(done)`, e.g. an adaptive law's
+final estimates) and, optionally, per-step traces for plots.
 """
 
 from __future__ import annotations
@@ -40,10 +41,13 @@ def rollout(vec_env: Any, controller: Controller, seed: int, record: bool = Fals
         returns += np.where(finished, 0.0, reward)
         done = (terminated | truncated) & ~finished
         if done.any():
-            final = info["final_info"]["episode_metrics"]
+            final = dict(info["final_info"]["episode_metrics"])
+            # A controller may report its own end-of-episode values (an adaptive law's
+            # estimates), before its states are cleared for the next episode.
+            final.update(getattr(controller, "episode_metrics", lambda d: {})(done))
             for key, value in final.items():
                 if not key.startswith("_"):
-                    metrics.setdefault(key, np.full(n, np.nan))[done] = value[done]
+                    metrics.setdefault(key, np.full(n, np.nan))[done] = np.asarray(value)[done]
             finished |= done
             controller.episode_done(done)
         if finished.all():

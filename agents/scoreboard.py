@@ -92,7 +92,12 @@ def run_scoreboard(
     finally:
         for vec_env in envs_by_overrides.values():
             vec_env.close()
-    metric_names = list(scores[0].result.metrics) if scores else []
+    # The union of every controller's metrics (some report their own, e.g. adaptive
+    # estimates); a controller without a metric gets NaN there.
+    metric_names = list(dict.fromkeys(name for score in scores for name in score.result.metrics))
+    for score in scores:
+        for name in metric_names:
+            score.result.metrics.setdefault(name, np.full(episodes, np.nan))
     return Scoreboard(env_id, scenario, seed, episodes, metric_names, scores, primary)
 
 

@@ -148,21 +148,26 @@ class _PositioningController:
 
 
 class Adaptive(_PositioningController):
-    """The paper's adaptive friction compensation (eqs. 11–21), gains eq. 37, Table 2 starts."""
+    """The paper's adaptive friction compensation (eqs. 11–21), gains eq. 37, Table 2 starts.
+    At each episode's end it reports its estimates (`estimate_mass`, `estimate_kd`,
+    `estimate_static`, `estimate_coulomb`, `estimate_viscous`) as episode metrics."""
 
     name = "adaptive"
 
     def __init__(self, env: Any, gains: AdaptiveGains = AdaptiveGains()):
         super().__init__(env, AdaptiveLaw(gains))
 
+    def episode_metrics(self, done: np.ndarray) -> dict[str, np.ndarray]:
+        return {f"estimate_{key}": value.copy() for key, value in self.law.estimates.items()}
 
-class AdaptiveNoPE(_PositioningController):
+
+class AdaptiveNoPE(Adaptive):
     """The same without the nonlinear term k_d P(E) (the paper's ablation)."""
 
     name = "adaptive_no_pe"
 
     def __init__(self, env: Any, gains: AdaptiveGains = AdaptiveGains()):
-        super().__init__(env, AdaptiveLaw(gains, nonlinear_term=False))
+        _PositioningController.__init__(self, env, AdaptiveLaw(gains, nonlinear_term=False))
 
 
 class PID(_PositioningController):

@@ -20,6 +20,7 @@ def paper():
         vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", scenario="paper")
         metrics = rollout(vec, make_baseline(ENV_ID, name, vec), seed=0).metrics
         results[name] = np.array([metrics[key][0] for key in DWELLS])
+        results[name + "_metrics"] = metrics
     return results
 
 
@@ -36,6 +37,24 @@ def test_adaptive_ends_at_least_five_times_below_pid(paper):
 
 def test_the_nonlinear_term_lowers_the_dwell_error(paper):
     assert np.all(paper["adaptive"] < paper["adaptive_no_pe"])
+
+
+def test_adaptive_reports_its_estimates_and_the_mass_estimate_moves_towards_the_plant(paper):
+    metrics = paper["adaptive_metrics"]
+    start = AdaptiveGains().mass0
+    assert abs(metrics["estimate_mass"][0] - 1.0) < abs(start - 1.0)  # the plant has m = 1 kg
+    assert 0 < metrics["estimate_kd"][0] <= AdaptiveGains().kd_max
+    assert "estimate_kd" in paper["adaptive_no_pe_metrics"] and paper["adaptive_no_pe_metrics"]["estimate_kd"][0] == 0.0
+
+
+def test_scoreboard_lists_controller_metrics_with_gaps_for_the_others():
+    from agents.scoreboard import baseline_spec, markdown, run_scoreboard
+
+    board = run_scoreboard(ENV_ID, [baseline_spec(ENV_ID, name) for name in ("adaptive", "pid")], 2, 0, {"scenario": "step", "moves": 1}, record=False)
+    assert "estimate_mass" in board.metric_names
+    pid = next(score for score in board.scores if score.controller == "pid")
+    assert np.all(np.isnan(pid.result.metrics["estimate_mass"]))
+    assert "—" in markdown(board)
 
 
 def test_adaptive_law_validates_and_resets_rows():
