@@ -22,10 +22,15 @@ TRACE_LABELS = {
     "slip_angle": "slip angle α [rad]",
     "workload": "workload η [-]",
     "force_direction_deg": "force direction [°]",
+    "reference": "reference x_d [m]",
+    "error_um": "tracking error [µm]",
+    "velocity": "velocity [m/s]",
+    "force": "force [N]",
     "action": "action [-]",
 }
-#: Signals of the comparison plot, in order of preference (the first two an env has).
-COMPARISON_SIGNALS = ("speed", "workload", "slip", "force_direction_deg")
+#: Signals of the comparison plot, in order of preference (the first two an env has; else
+#: its first two signals).
+COMPARISON_SIGNALS = ("speed", "workload", "error_um", "slip", "force_direction_deg", "velocity")
 
 
 def _column_labels(n: int) -> tuple[str, ...]:
@@ -63,7 +68,7 @@ def plot_controller(score: Any, episode: int, path: Path) -> None:
 def plot_comparison(board: Any, episode: int, path: Path) -> None:
     """Two key signals of every controller on the same episode."""
     traces = board.scores[0].result.traces
-    names = [name for name in COMPARISON_SIGNALS if name in traces][:2]
+    names = ([name for name in COMPARISON_SIGNALS if name in traces] or [name for name in traces if name not in ("time", "action")])[:2]
     fig, axes = plt.subplots(len(names), 1, figsize=(7.5, 2.8 * len(names)), sharex=True, squeeze=False)
     for score in board.scores:
         for ax, name in zip(axes[:, 0], names):

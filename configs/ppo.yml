@@ -72,3 +72,21 @@ chassis/TireWorkload-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
+
+chassis/StickSlip-v0:
+  # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward
+  # is a per-step log error, so γ = 0.99 (horizon ≈ 100 steps = 0.1 s, the closed loop's
+  # time scale). Small initial exploration: ±100 N actions, friction of 1–1.5 N.
+  n_envs: 64
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"

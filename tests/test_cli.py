@@ -163,3 +163,16 @@ def test_tire_workload_trains_and_scores_on_a_tiny_budget(tmp_path):
     board = (logs / "sac" / "chassis_TireWorkload-v0_1" / "scoreboard" / "scoreboard.md").read_text()
     for name in ("lambda_method", "fixed_slip", "optimal_pair (privileged oracle)", "sac", "physical limit"):
         assert name in board
+
+
+def test_stick_slip_trains_and_scores_on_a_tiny_budget(tmp_path):
+    """The fourth env through the same CLI: PPO on short step moves."""
+    logs = tmp_path / "logs"
+    code = train.main(
+        ["--env", "chassis/StickSlip-v0", "-n", "1024", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "2", "-f", str(logs),
+         "--env-kwargs", "scenario:'step'", "moves:1"]
+    )
+    assert code == 0
+    board = (logs / "ppo" / "chassis_StickSlip-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    for name in ("adaptive", "adaptive_no_pe", "pid", "ppo", "estimate_mass"):
+        assert name in board
