@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from envs.stick_slip import METRIC_NAMES, StickSlipEnv, StickSlipVectorEnv, log_scale, log_unscale
-from env_checks import assert_passes_env_checkers
+from env_checks import assert_passes_env_checkers, assert_vector_matches_singles
 
 ENV_ID = "chassis/StickSlip-v0"
 
@@ -73,23 +73,7 @@ def test_vector_sub_env_equals_single_env_step_by_step():
     n, seed = 3, 5
     vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [StickSlipEnv(**kwargs) for _ in range(n)]
-    obs, _ = vec.reset(seed=seed)
-    for i, env in enumerate(singles):
-        np.testing.assert_array_equal(obs[i], env.reset(seed=seed + i)[0])
-    rng = np.random.default_rng(0)
-    ends = 0
-    for _ in range(160):
-        action = rng.uniform(-0.05, 0.05, (n, 1))
-        obs, reward, terminated, truncated, info = vec.step(action)
-        for i, env in enumerate(singles):
-            o, r, te, tr, inf = env.step(action[i])
-            if te or tr:
-                ends += 1
-                for key, value in inf["episode_metrics"].items():
-                    np.testing.assert_equal(info["final_info"]["episode_metrics"][key][i], value)
-                o, _ = env.reset()
-            np.testing.assert_array_equal(obs[i], o)
-            assert reward[i] == r and truncated[i] == tr
+    ends = assert_vector_matches_singles(vec, singles, seed, lambda rng: rng.uniform(-0.05, 0.05, (n, 1)), 160)
     assert ends >= 2 * n
 
 

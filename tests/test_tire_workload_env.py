@@ -10,7 +10,7 @@ from agents.evaluation import rollout
 from baselines import make_baseline
 from envs.core.combined_slip import TIRE_MODELS, best_slip_for_angle
 from envs.tire_workload import METRICS, TireWorkloadEnv, TireWorkloadVectorEnv
-from env_checks import assert_passes_env_checkers
+from env_checks import assert_passes_env_checkers, assert_vector_matches_singles
 
 ENV_ID = "chassis/TireWorkload-v0"
 
@@ -166,23 +166,8 @@ def test_vector_sub_env_equals_single_env_step_by_step():
     for task in ("direction", "slip_angle"):
         vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", task=task, **kwargs)
         singles = [TireWorkloadEnv(task=task, **kwargs) for _ in range(n)]
-        obs, _ = vec.reset(seed=seed)
-        for i, env in enumerate(singles):
-            np.testing.assert_array_equal(obs[i], env.reset(seed=seed + i)[0])
-        rng = np.random.default_rng(0)
-        ends = 0
-        for _ in range(120):
-            action = rng.uniform(-1, 1, (n,) + vec.single_action_space.shape)
-            obs, reward, terminated, truncated, info = vec.step(action)
-            for i, env in enumerate(singles):
-                o, r, te, tr, inf = env.step(action[i])
-                if te or tr:
-                    ends += 1
-                    for key, value in inf["episode_metrics"].items():
-                        np.testing.assert_equal(info["final_info"]["episode_metrics"][key][i], value)
-                    o, _ = env.reset()
-                np.testing.assert_array_equal(obs[i], o)
-                assert reward[i] == r and truncated[i] == tr
+        shape = (n,) + vec.single_action_space.shape
+        ends = assert_vector_matches_singles(vec, singles, seed, lambda rng: rng.uniform(-1, 1, shape), 120)
         assert ends >= 2 * n
 
 
