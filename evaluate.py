@@ -43,7 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def controller_factories(env_id: str, names: str, agents: list[str], device: str) -> list[ControllerSpec]:
     """Resolve --controllers and --agent into scoreboard entries; CliError on anything unknown or missing."""
+    from agents.residual import ResidualController, residual_of_run
     from agents.sb3 import load_agent
+    from baselines import make_baseline
 
     available = baseline_names(env_id)
     if names == "all":
@@ -63,9 +65,17 @@ def controller_factories(env_id: str, names: str, agents: list[str], device: str
             raise CliError(f"--agent expects NAME=PATH, got {spec!r}")
         try:
             agent = load_agent(label, path, device=device)
+            residual = residual_of_run(path)
+            if residual is not None:
+                residual.check(env_id)
         except (FileNotFoundError, ValueError) as err:
             raise CliError(f"agent {label!r}: {err}") from None
-        factories.append(ControllerSpec(label, lambda venv, a=agent: a))
+        if residual is None:
+            factories.append(ControllerSpec(label, lambda venv, a=agent: a))
+        else:  # a residual agent scores together with the baseline it corrects
+            factories.append(
+                ControllerSpec(label, lambda venv, a=agent, r=residual, n=label: ResidualController(n, a, make_baseline(env_id, r.baseline, venv), r.scale))
+            )
     names_seen = [spec.name for spec in factories]
     if len(set(names_seen)) != len(names_seen):
         raise CliError(f"controller names must be unique, got {names_seen}")

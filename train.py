@@ -54,6 +54,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto (default: %(default)s)")
     parser.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
     parser.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue the run in RUN_DIR (its config, model and statistics)")
+    parser.add_argument(
+        "--residual", default=None, metavar="BASELINE", help="train a residual agent: a correction added to this baseline's action (default: a plain agent)"
+    )
+    parser.add_argument("--residual-scale", type=float, default=0.1, help="range of the residual correction, a fraction of ±1 (default: %(default)s)")
     return parser
 
 
@@ -110,8 +114,17 @@ def resolve_run(args: argparse.Namespace) -> dict[str, Any]:
         "n_timesteps": n_timesteps,
         "env_kwargs": env_kwargs,
         "hyperparams": hyperparams,
+        "residual": None if args.residual is None else {"baseline": args.residual, "scale": args.residual_scale},
         "run_dir": str(new_run_dir(args.log_folder, args.algo, args.env)),
     }
+
+
+def residual_spec(run: dict[str, Any]) -> Any:
+    """The run's `agents.residual.ResidualSpec`, or None for a plain agent."""
+    from agents.residual import ResidualSpec
+
+    residual = run.get("residual")
+    return None if not residual else ResidualSpec(residual["baseline"], float(residual["scale"]))
 
 
 def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
@@ -125,6 +138,10 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
 
     run_dir = Path(run["run_dir"])
     eval_env = make_eval_env(run["env"], eval_episodes, run["env_kwargs"])
+    if residual_spec(run) is not None:
+        from agents.residual import ResidualVectorEnv
+
+        eval_env = ResidualVectorEnv(eval_env, run["env"], residual_spec(run))
 
     best_path = run_dir / "best.yml"
 
@@ -204,7 +221,7 @@ def train(
     except ConfigError as err:
         raise CliError(str(err)) from None
     env_seed = run["seed"] + RESUME_SEED_STRIDE * int(run.get("resumed", 0))
-    venv = make_vec_env(run["env"], run["n_envs"], env_seed, run["env_kwargs"])
+    venv = make_vec_env(run["env"], run["n_envs"], env_seed, run["env_kwargs"], residual_spec(run))
     if norm is not None:
         venv = VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv) if resume else VecNormalize(venv, **norm)
     tensorboard = str(run_dir / "tb") if importlib.util.find_spec("tensorboard") else None
@@ -247,7 +264,15 @@ def score(run: dict[str, Any], episodes: int, seed: int, device: str) -> None:
     run_dir = Path(run["run_dir"])
     agent = load_agent(run["algo"], run_dir, device=device)
     factories = [baseline_spec(run["env"], name) for name in baseline_names(run["env"], listed_only=True)]
-    factories.append(ControllerSpec(run["algo"], lambda venv: agent))
+    spec = residual_spec(run)
+    if spec is None:
+        factories.append(ControllerSpec(run["algo"], lambda venv: agent))
+    else:
+        from agents.residual import ResidualController
+        from baselines import make_baseline
+
+        name = f"{run['algo']}_residual_{spec.baseline}"
+        factories.append(ControllerSpec(name, lambda venv: ResidualController(name, agent, make_baseline(run["env"], spec.baseline, venv), spec.scale)))
     board = run_scoreboard(run["env"], factories, episodes, seed, run["env_kwargs"], record=True)
     write_scoreboard(board, run_dir / "scoreboard")
     print(markdown(board))
@@ -262,6 +287,11 @@ def main(argv: list[str] | None = None) -> int:
             raise CliError(f"--time-budget must be a positive number of seconds, got {args.time_budget}")
         run = resolve_run(args)
         check_env_kwargs(run["env"], run["env_kwargs"])
+        if residual_spec(run) is not None:
+            try:
+                residual_spec(run).check(run["env"])
+            except ValueError as err:
+                raise CliError(str(err)) from None
         train(run, args.eval_freq, args.eval_episodes, args.progress, args.device, resume=bool(args.resume), time_budget=args.time_budget)
         if args.score_episodes > 0:
             score(run, args.score_episodes, args.score_seed, args.device)

@@ -82,9 +82,14 @@ def normalize_kwargs(value: Any) -> dict[str, Any] | None:
     return dict(value)
 
 
-def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]) -> VecEnv:
-    """Native vector env → SB3 adapter → VecMonitor (episode returns for the logger)."""
+def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None) -> VecEnv:
+    """Native vector env (→ residual wrapper when `residual` is a `ResidualSpec`) → SB3
+    adapter → VecMonitor (episode returns for the logger)."""
     vector_env = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", **env_kwargs)
+    if residual is not None:
+        from agents.residual import ResidualVectorEnv
+
+        vector_env = ResidualVectorEnv(vector_env, env_id, residual)
     venv = VecMonitor(SB3VecEnv(vector_env))
     venv.seed(seed)
     return venv
