@@ -9,7 +9,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import draw
-from envs.config import choice, number, number_or_range, optional, resolve_config
+from envs.config import check_rates, choice, number, number_or_range, optional, resolve_config
 from envs.core import rng
 from envs.core.friction import KarnoppParams, LuGreParams, PlantState, karnopp_step, lugre_step
 from envs.core.positioning import DURATION, LENGTH, START, paper_moves, reference
@@ -107,10 +107,7 @@ VALIDATORS = {
 def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     """Validated configuration of StickSlip-v0 (defaults ← scenario ← kwargs)."""
     config = resolve_config("StickSlip-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
-    if config["simulation_frequency"] % config["policy_frequency"]:
-        raise ValueError(
-            f"StickSlip-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of policy_frequency={config['policy_frequency']}"
-        )
+    check_rates("StickSlip-v0", config)
     if config["static"][0] < config["coulomb"][1]:
         raise ValueError(f"StickSlip-v0: static={config['static']} is invalid: static friction must not be below coulomb={config['coulomb']}")
     for key, value in GENERATED.get(config["reference"], {}).items():

@@ -9,7 +9,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import draw
-from envs.config import choice, number, number_or_range, resolve_config
+from envs.config import check_rates, choice, number, number_or_range, resolve_config
 from envs.core import rng
 from envs.core.combined_slip import TIRE_MODELS, TireParams, best_slip_for_angle, best_slip_pair, direction_constrained_workload, directed_workload, workload
 from envs.core.tire_rig import RigParams, RigState, rig_step, steering_path
@@ -106,10 +106,7 @@ VALIDATORS = {
 def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     """Validated configuration of TireWorkload-v0 (defaults ← scenario ← kwargs)."""
     config = resolve_config("TireWorkload-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
-    if config["simulation_frequency"] % config["policy_frequency"]:
-        raise ValueError(
-            f"TireWorkload-v0: simulation_frequency={config['simulation_frequency']} is invalid: expected a multiple of policy_frequency={config['policy_frequency']}"
-        )
+    check_rates("TireWorkload-v0", config)
     steps = round(config["duration"] * config["policy_frequency"])
     if round(config["settle_time"] * config["policy_frequency"]) >= steps:
         raise ValueError(f"TireWorkload-v0: settle_time={config['settle_time']} is invalid: it must be shorter than duration={config['duration']} by one control period")
