@@ -8,6 +8,7 @@ from baselines.bang_bang import BangBang, BangBangEstimated, BangBangTrueMap, Ba
 from baselines.base import Controller
 from baselines.slip_control import FullThrottle, SlipRatioControl, SlipRatioControlOracle
 from baselines.stick_slip import PID, Adaptive, AdaptiveNoPE
+from baselines.suspension import BumpPreview, Passive, PreviewSemiActive, Roughness, Skyhook
 from baselines.tire_workload import FixedSlip, LambdaMethod, OptimalPair
 
 #: Baselines per env id: name → class built as cls(vector_env). A class may set
@@ -35,6 +36,13 @@ BASELINES: dict[str, dict[str, type]] = {
         "adaptive": Adaptive,
         "adaptive_no_pe": AdaptiveNoPE,
         "pid": PID,
+    },
+    "chassis/PreviewSuspension-v0": {
+        "passive": Passive,
+        "roughness": Roughness,
+        "bump_preview": BumpPreview,
+        "preview_semi_active": PreviewSemiActive,
+        "skyhook": Skyhook,
     },
 }
 

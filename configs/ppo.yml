@@ -90,3 +90,22 @@ chassis/StickSlip-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+
+chassis/PreviewSuspension-v0:
+  # 50 Hz valve commands, 20 s episodes (1,000 steps) on a random surface at 8 km/h. The
+  # preview reaches 2.3 s ahead and the body modes ring for ~1 s, so γ = 0.99 (horizon
+  # ≈ 100 steps = 2 s). Rewards are squared accelerations (1e-3 on pave, 0.1 on pebble):
+  # normalised.
+  n_envs: 64
+  n_timesteps: !!float 3e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-1.0)"

@@ -82,3 +82,20 @@ chassis/StickSlip-v0:
   learning_rate: !!float 3e-4
   ent_coef: auto
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+chassis/PreviewSuspension-v0:
+  # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps).
+  n_envs: 64
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 1000000
+  learning_starts: 10000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.99
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[128, 128])"

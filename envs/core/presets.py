@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from envs.core.halfcar import TractorParams
 from envs.core.roads import Surface, burckhardt_surface, register_surface
 
 RPM = 2.0 * np.pi / 60.0
@@ -164,3 +165,7 @@ def vehicle_from_config(name: str, overrides: dict[str, Any] | None = None) -> V
             raise ValueError(f"vehicle_params key {key!r} is unknown; allowed: {sorted(known)}")
         checked[key] = _check_field(key, value, getattr(preset, key))
     return replace(preset, **checked)
+
+
+#: The thesis' prototype tractor (Lee-thesis Table 9, hydro-pneumatic front axle; DESIGN §2.6).
+TRACTOR_PROTO = TractorParams()

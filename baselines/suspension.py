@@ -1,0 +1,282 @@
+"""Semi-active front-axle controllers for PreviewSuspension-v0 (Lee-thesis, DESIGN §2.6).
+
+Every controller decides a damping coefficient c [N s/m] per step and asks the valve for it
+through the inverse valve map (`command_for_damping`); the valve's lag and hysteresis are
+the plant's. They read the observation (decoded by `envs.preview_suspension.decode_observation`)
+and the tractor's public data (`env.vehicle`: valve map, preview distances, LiDAR period).
+
+- `passive`: c = 1.5e4 N s/m, the passive reference (Table 10's "passive").
+- `roughness` (thesis): the road-roughness index R from the LiDAR scans (RANSAC line, RMS of
+  the residuals, accumulated along travel; `envs.core.road_sensing`) schedules c through a
+  piecewise-linear table.
+- `bump_preview` (thesis): the bump detector finds a bump's crest at distance d ahead; the
+  axle reaches it after t = d/V, and the damper is softened from a lead time before the bump
+  until a hold time after it, then restored to the base damping.
+- `preview_semi_active` (thesis): both, the roughness schedule as the base damping.
+- `skyhook` (Karnopp 1974, classic): the wanted body force −c_sky v_b, clipped to what a
+  damper can give: c = −c_sky v_b / ṡ when that is ≥ 0, else c_min; v_b, the body's vertical
+  velocity above the front axle, from a leaky integral of the body accelerometer.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from envs.core.halfcar import command_for_damping
+from envs.core.road_sensing import BumpDetector, accumulate_roughness, scan_roughness
+from envs.preview_suspension import decode_observation
+
+
+class _DampingController:
+    """Env-facing base: decodes the observation, tracks new LiDAR scans, returns the valve
+    command for the damping `damping(signals, new_scan)` decides."""
+
+    name = ""
+    privileged = False
+
+    def __init__(self, env: Any):
+        self.tractor = env.vehicle
+        self.valve = env.vehicle.valve
+        self.dt = env.dt
+        self.time = np.zeros(0)
+        self.last_age = np.zeros(0)
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        self.time = np.zeros(num_envs)
+        self.last_age = np.full(num_envs, np.inf)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        self.time[done] = 0.0
+        self.last_age[done] = np.inf
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        signals = decode_observation(obs, self.tractor)
+        age = signals["scan_age"]
+        new_scan = age < self.last_age + 0.5 * self.dt  # a fresh scan's age did not grow by dt
+        self.last_age = age
+        damping = self.damping(signals, new_scan)
+        self.time += self.dt
+        return command_for_damping(damping, self.valve)[:, None]
+
+    def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+
+class Passive(_DampingController):
+    """Fixed damping (default: the tractor's passive 1.5e4 N s/m)."""
+
+    name = "passive"
+
+    def __init__(self, env: Any, damping: float | None = None):
+        super().__init__(env)
+        self.value = env.vehicle.params.passive_damping if damping is None else damping
+
+    def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        return np.full(signals["speed"].shape, self.value)
+
+
+#: Roughness schedule: roughness index levels [m] → damping [N s/m], interpolated linearly
+#: and held beyond the ends [assumed: the thesis' table is not given; tuned with
+#: tools/tune_roughness.py, docs/calibration.md].
+ROUGHNESS_LEVELS = (0.001, 0.003, 0.006)
+ROUGHNESS_DAMPING = (2.4e4, 2.1e4, 1.8e4)
+
+
+class RoughnessSchedule:
+    """Batched roughness index and its damping schedule (shared by two controllers)."""
+
+    def __init__(self, distances: np.ndarray, levels: tuple[float, ...], damping: tuple[float, ...], length: float, noise_std: float):
+        if len(levels) != len(damping) or any(b <= a for a, b in zip(levels, levels[1:])):
+            raise ValueError(f"roughness schedule is invalid: levels {levels} must increase and match damping {damping}")
+        self.distances = distances
+        # The LiDAR's noise adds σ²(P − 2)/P to a line fit's mean squared residual (two
+        # fitted parameters): removed, so the index measures the road, not the sensor.
+        self.noise_sq = noise_std**2 * (distances.size - 2) / distances.size
+        self.levels, self.damping_levels, self.length = np.asarray(levels), np.asarray(damping), length
+        self.index_sq = np.zeros(0)
+
+    def reset(self, num_envs: int) -> None:
+        self.index_sq = np.full(num_envs, np.nan)
+
+    def clear(self, rows: np.ndarray) -> None:
+        self.index_sq[rows] = np.nan
+
+    def update(self, scan: np.ndarray, speed: np.ndarray, new_scan: np.ndarray, scan_period: float) -> None:
+        rows = np.flatnonzero(new_scan)
+        if rows.size == 0:
+            return
+        # Unclipped: one scan's debiased value may be negative, their accumulation is not.
+        scan_sq = scan_roughness(self.distances, scan[rows]) ** 2 - self.noise_sq
+        previous = self.index_sq[rows]
+        updated = accumulate_roughness(previous, scan_sq, speed[rows] * scan_period, self.length)
+        self.index_sq[rows] = np.where(np.isnan(previous), scan_sq, updated)
+
+    @property
+    def index(self) -> np.ndarray:
+        """Roughness index R [m] (NaN before the first scan)."""
+        return np.sqrt(np.maximum(self.index_sq, 0.0))
+
+    def damping(self) -> np.ndarray:
+        index = np.nan_to_num(self.index, nan=self.levels[0])
+        return np.interp(index, self.levels, self.damping_levels)
+
+
+class Roughness(_DampingController):
+    """Damping scheduled on the LiDAR road-roughness index (thesis). `length`: the distance
+    [m] over which scans are accumulated (forgetting length) [assumed 5 m]."""
+
+    name = "roughness"
+
+    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0):
+        super().__init__(env)
+        self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        super().reset(num_envs, seed)
+        self.schedule.reset(num_envs)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        super().episode_done(done)
+        self.schedule.clear(done)
+
+    def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
+        return self.schedule.damping()
+
+    def episode_metrics(self, done: np.ndarray) -> dict[str, np.ndarray]:
+        """The roughness index at the episode's end [m]."""
+        return {"roughness_index": self.schedule.index.copy()}
+
+
+class BumpTimer:
+    """Batched soften-ahead-of-the-bump timing: from a detection at distance d the crest
+    arrives after d/V; soft from (crest − half_length − lead·V) to (crest + half_length + hold·V)."""
+
+    def __init__(self, detector: BumpDetector, half_length: float, lead: float, hold: float):
+        self.detector, self.half_length, self.lead, self.hold = detector, half_length, lead, hold
+        self.soft_from = np.zeros(0)
+        self.soft_until = np.zeros(0)
+
+    def reset(self, num_envs: int) -> None:
+        self.soft_from = np.full(num_envs, np.inf)
+        self.soft_until = np.full(num_envs, -np.inf)
+
+    def clear(self, rows: np.ndarray) -> None:
+        self.soft_from[rows], self.soft_until[rows] = np.inf, -np.inf
+
+    def update(self, distances: np.ndarray, signals: dict[str, np.ndarray], new_scan: np.ndarray, now: np.ndarray) -> None:
+        rows = np.flatnonzero(new_scan)
+        if rows.size == 0:
+            return
+        seen, crest = self.detector.detect(distances, signals["scan"][rows])
+        speed = np.maximum(signals["speed"][rows], 0.1)
+        scan_time = now[rows] - signals["scan_age"][rows]
+        start = scan_time + (crest - self.half_length) / speed - self.lead
+        end = scan_time + (crest + self.half_length) / speed + self.hold
+        # A detection refines the pending bump, or opens the next one once it has passed.
+        pending = self.soft_until[rows] >= now[rows]
+        take = seen & (~pending | (start <= self.soft_until[rows]))
+        self.soft_from[rows] = np.where(take, start, self.soft_from[rows])
+        self.soft_until[rows] = np.where(take, end, self.soft_until[rows])
+
+    def soft(self, now: np.ndarray) -> np.ndarray:
+        return (now >= self.soft_from) & (now <= self.soft_until)
+
+
+class BumpPreview(_DampingController):
+    """Soften (c_soft, default c_min) ahead of each detected bump, restore the base damping
+    (passive) after it (thesis). The soft window spans half_length [m] either side of the
+    crest, opened `lead` [s] early for the valve's lag and held `hold` [s] after [assumed,
+    tuned on the `bumps` scenario]. Softening only isolates when the bump's input is above
+    the body modes: the controller softens only when V / bump_length > soft_above_hz
+    (3 Hz ≈ √2 × the 2.1 Hz pitch mode; below it, slow bumps excite the body modes and
+    softening raises the body acceleration: docs/results.md)."""
+
+    name = "bump_preview"
+
+    def __init__(
+        self,
+        env: Any,
+        soft_damping: float | None = None,
+        half_length: float = 0.1,
+        lead: float = 0.05,
+        hold: float = 0.0,
+        bump_length: float = 0.6,
+        soft_above_hz: float = 3.0,
+        detector: BumpDetector = BumpDetector(),
+    ):
+        super().__init__(env)
+        self.soft_damping = env.vehicle.valve.damping_min if soft_damping is None else soft_damping
+        self.timer = BumpTimer(detector, half_length, lead, hold)
+        self.base = env.vehicle.params.passive_damping
+        self.soft_speed = soft_above_hz * bump_length
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        super().reset(num_envs, seed)
+        self.timer.reset(num_envs)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        super().episode_done(done)
+        self.timer.clear(done)
+
+    def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        return np.full(signals["speed"].shape, self.base)
+
+    def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        base = self.base_damping(signals, new_scan)
+        self.timer.update(self.tractor.preview_distances, signals, new_scan, self.time)
+        soft = self.timer.soft(self.time) & (signals["speed"] > self.soft_speed)
+        return np.where(soft, self.soft_damping, base)
+
+
+class PreviewSemiActive(BumpPreview):
+    """The thesis' combination: the roughness schedule as the base damping, softened ahead of
+    detected bumps."""
+
+    name = "preview_semi_active"
+
+    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0, **bump: Any):
+        super().__init__(env, **bump)
+        self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        super().reset(num_envs, seed)
+        self.schedule.reset(num_envs)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        super().episode_done(done)
+        self.schedule.clear(done)
+
+    def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
+        return self.schedule.damping()
+
+
+class Skyhook(_DampingController):
+    """Semi-active skyhook (Karnopp): c_sky [N s/m], the leaky integrator's time constant [s]."""
+
+    name = "skyhook"
+
+    def __init__(self, env: Any, sky_damping: float = 2.0e4, integrator_time: float = 2.0):
+        super().__init__(env)
+        self.sky_damping = sky_damping
+        self.leak = np.exp(-env.dt / integrator_time)
+        self.body_velocity = np.zeros(0)
+
+    def reset(self, num_envs: int, seed: int | None = None) -> None:
+        super().reset(num_envs, seed)
+        self.body_velocity = np.zeros(num_envs)
+
+    def episode_done(self, done: np.ndarray) -> None:
+        super().episode_done(done)
+        self.body_velocity[done] = 0.0
+
+    def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
+        self.body_velocity = self.leak * (self.body_velocity + signals["body_accel"] * self.dt)
+        rate = signals["deflection_rate"]
+        wanted = -self.sky_damping * self.body_velocity  # body force the skyhook asks for
+        feasible = wanted * rate > 0
+        damping = np.where(feasible, wanted / np.where(feasible, rate, 1.0), 0.0)
+        return np.clip(damping, self.valve.damping_min, self.valve.damping_max)

@@ -1,0 +1,349 @@
+"""Tractor half-car with a semi-active hydro-pneumatic front axle (DESIGN §2.6, Lee-thesis
+eqs. 5–7, Tables 2 and 9).
+
+Degrees of freedom (all relative to the static equilibrium, up positive):
+body heave y at the body's CG, pitch θ (nose up positive), front axle height z_f. The
+tractor's rear axle has no suspension: its 900 kg are rigidly attached to the body at the
+rear axle (b behind the CG), so only the rear tire is a spring there. With the body's
+kinetic energy ½m_s ẏ² + ½I θ̇² + ½m_r (ẏ − bθ̇)² the body's mass matrix is
+
+    M = [[m_s + m_r, −m_r b], [−m_r b, I + m_r b²]]    (eq. 5 with a rigid rear axle)
+
+and the generalised forces are Q_y = F_s + F_tr − (m_s + m_r) g,
+Q_θ = a F_s − b F_tr + m_r g b, with F_s the suspension force on the body at the front
+axle (a ahead of the CG) and F_tr the rear tire force. The front axle: m_f z̈_f = F_tf − F_s − m_f g.
+
+Tires (eq. 7), unilateral: F_t = max(0, k_t δ + c_t δ̇), δ the tire's compression (static
+compression plus road height minus wheel height): a tire cannot pull the road.
+
+Suspension force F_s = F_spring(s) + c ṡ + F_stop(s), s = z_f − (y + aθ) the compression.
+The spring is the hydro-pneumatic cylinder pair (piston side and rod side, each with an
+accumulator, polytropic gas n = 1.4) or its linearisation k_f. The end stops are stiff
+rubber buffers beyond ±55 mm. The damping c ≥ 0 comes from the proportional valve
+(`valve_response`): the damper can only dissipate, c ṡ · ṡ ≥ 0 at every substep.
+
+Arrays have any leading shape (the environments use (N, 2): the controlled tractor and its
+passive twin on the same road). Integration is semi-implicit Euler: velocities from the
+forces at the old state, then positions from the new velocities; stable and accurate at the
+default 1 ms substep for the 7 Hz wheel hop and the 27 Hz end-stop contact
+(tests/test_halfcar.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+G = 9.81
+BAR = 1e5
+
+
+@dataclass(frozen=True)
+class TractorParams:
+    """Tractor half-car, Lee-thesis Table 9 and the front-axle hardware (DESIGN §2.6).
+
+    Attributes (SI units): body_mass m_s, front_axle_mass m_f, rear_axle_mass m_r [kg];
+    pitch_inertia I [kg m²]; cg_to_front a, cg_to_rear b [m]; tire_stiffness k_t [N/m] and
+    tire_damping c_t [N s/m] per axle; spring_model "gas" or "linear"; linear_stiffness k_f
+    [N/m]; cylinders, piston_diameter, rod_diameter [m]; precharge_piston, precharge_rod
+    [Pa]; accumulator_piston, accumulator_rod [m³] [assumed]; rod_pressure: rod-side static
+    pressure set by the levelling valve [Pa] [assumed]; polytropic n; travel ±s_max [m];
+    endstop_stiffness [N/m] and endstop_damping [N s/m] of the rubber buffers [assumed];
+    passive_damping [N s/m]: the passive reference.
+    """
+
+    body_mass: float = 3600.0
+    front_axle_mass: float = 400.0
+    rear_axle_mass: float = 900.0
+    pitch_inertia: float = 8000.0
+    cg_to_front: float = 1.2
+    cg_to_rear: float = 1.5
+    tire_stiffness: float = 460e3
+    tire_damping: float = 5000.0
+    spring_model: str = "gas"
+    linear_stiffness: float = 3.0e5
+    cylinders: int = 2
+    piston_diameter: float = 0.050
+    rod_diameter: float = 0.032
+    precharge_piston: float = 50 * BAR
+    precharge_rod: float = 15 * BAR
+    accumulator_piston: float = 0.8e-3
+    accumulator_rod: float = 1.0e-3
+    rod_pressure: float = 30 * BAR
+    polytropic: float = 1.4
+    travel: float = 0.055
+    endstop_stiffness: float = 2.0e6
+    endstop_damping: float = 2.0e4
+    passive_damping: float = 1.5e4
+
+    @property
+    def wheelbase(self) -> float:
+        return self.cg_to_front + self.cg_to_rear
+
+    @property
+    def front_sprung_load(self) -> float:
+        """Static suspension force [N]: the body's share on the front axle, m_s g b/(a + b)."""
+        return self.body_mass * G * self.cg_to_rear / self.wheelbase
+
+    @property
+    def rear_tire_load(self) -> float:
+        return (self.body_mass + self.rear_axle_mass) * G - self.front_sprung_load
+
+    @property
+    def front_tire_load(self) -> float:
+        return self.front_sprung_load + self.front_axle_mass * G
+
+
+@dataclass(frozen=True)
+class ValveParams:
+    """Proportional damping valve (HUSCO, Lee-thesis Table 2; DESIGN §2.6).
+
+    Command current 0…current_max [A]; below the threshold current the valve is fully open
+    (c_min); above it the damping rises linearly to c_max at current_max [assumed linear
+    map]. A play operator of width `hysteresis` [A] and a first-order lag `time_constant`
+    [s] (10 % step response < 100 ms: τ = 30 ms [assumed]) sit between command and effect.
+    """
+
+    current_max: float = 1.5
+    threshold: float = 0.575
+    hysteresis: float = 0.035
+    time_constant: float = 0.03
+    damping_min: float = 5e3
+    damping_max: float = 3e4
+
+
+@dataclass
+class HalfCarState:
+    """Mutable batch state, arrays of one shape: heave y, pitch θ, front axle z_f and rates."""
+
+    heave: np.ndarray
+    heave_rate: np.ndarray
+    pitch: np.ndarray
+    pitch_rate: np.ndarray
+    axle: np.ndarray
+    axle_rate: np.ndarray
+
+    @classmethod
+    def zeros(cls, shape: tuple[int, ...]) -> "HalfCarState":
+        return cls(*(np.zeros(shape) for _ in range(6)))
+
+    def arrays(self) -> tuple[np.ndarray, ...]:
+        return (self.heave, self.heave_rate, self.pitch, self.pitch_rate, self.axle, self.axle_rate)
+
+
+@dataclass
+class ValveState:
+    """Lagged current [A] and the play operator's output current [A] (what sets c)."""
+
+    lagged: np.ndarray
+    effective: np.ndarray
+
+
+@dataclass(frozen=True)
+class GasSpring:
+    """Static operating point of the hydro-pneumatic cylinders: pressures [Pa], effective
+    areas [m²] and gas volumes [m³] of the piston and rod sides at s = 0."""
+
+    piston_pressure: float
+    piston_area: float
+    piston_gas: float
+    rod_pressure: float
+    rod_area: float
+    rod_gas: float
+    polytropic: float
+
+    @property
+    def stiffness(self) -> float:
+        """Linearised stiffness at s = 0: n p A²/V summed over both sides [N/m]."""
+        n = self.polytropic
+        return n * (self.piston_pressure * self.piston_area**2 / self.piston_gas + self.rod_pressure * self.rod_area**2 / self.rod_gas)
+
+
+def gas_spring(params: TractorParams) -> GasSpring:
+    """Operating point: the rod side sits at its levelled pressure, the piston side carries the
+    static load; each accumulator's gas was compressed slowly (isothermally) from its precharge."""
+    piston_area = params.cylinders * np.pi * params.piston_diameter**2 / 4
+    rod_area = params.cylinders * np.pi * (params.piston_diameter**2 - params.rod_diameter**2) / 4
+    piston_pressure = (params.front_sprung_load + params.rod_pressure * rod_area) / piston_area
+    if piston_pressure < params.precharge_piston or params.rod_pressure < params.precharge_rod:
+        raise ValueError("gas spring: the static pressures must be above the accumulators' precharges")
+    piston_gas = params.accumulator_piston * params.precharge_piston / piston_pressure
+    rod_gas = params.accumulator_rod * params.precharge_rod / params.rod_pressure
+    return GasSpring(piston_pressure, piston_area, piston_gas, params.rod_pressure, rod_area, rod_gas, params.polytropic)
+
+
+#: Smallest gas volume as a fraction of its static volume: keeps the polytropic law finite for
+#: compressions far beyond the end stop (which the buffers prevent in practice).
+MIN_GAS_FRACTION = 0.2
+
+
+def spring_force(compression: np.ndarray, params: TractorParams, gas: GasSpring) -> np.ndarray:
+    """Suspension spring force on the body [N] (static load included) at compression s [m]."""
+    if params.spring_model == "linear":
+        return params.front_sprung_load + params.linear_stiffness * compression
+    n = gas.polytropic
+    piston_volume = np.maximum(gas.piston_gas - gas.piston_area * compression, MIN_GAS_FRACTION * gas.piston_gas)
+    rod_volume = np.maximum(gas.rod_gas + gas.rod_area * compression, MIN_GAS_FRACTION * gas.rod_gas)
+    piston = gas.piston_pressure * gas.piston_area * (gas.piston_gas / piston_volume) ** n
+    rod = gas.rod_pressure * gas.rod_area * (gas.rod_gas / rod_volume) ** n
+    return piston - rod
+
+
+def endstop_force(compression: np.ndarray, compression_rate: np.ndarray, params: TractorParams) -> np.ndarray:
+    """Rubber buffer force beyond ±travel [N]: stiffness plus damping while in contact, never
+    pulling (a buffer cannot hold the axle back once it separates)."""
+    overrun = np.maximum(compression - params.travel, 0.0) + np.minimum(compression + params.travel, 0.0)
+    force = params.endstop_stiffness * overrun + params.endstop_damping * compression_rate * (overrun != 0.0)
+    return np.where(overrun > 0, np.maximum(force, 0.0), np.minimum(force, 0.0))
+
+
+def tire_force(compression: np.ndarray, compression_rate: np.ndarray, params: TractorParams) -> np.ndarray:
+    """Unilateral tire force [N] (eq. 7): k_t δ + c_t δ̇, never below zero."""
+    return np.maximum(params.tire_stiffness * compression + params.tire_damping * compression_rate, 0.0)
+
+
+# ------------------------------------------------------------------------------ valve
+def damping_from_current(current: np.ndarray, valve: ValveParams) -> np.ndarray:
+    """Valve map: c_min up to the threshold current, then linear to c_max at current_max."""
+    opening = np.clip((current - valve.threshold) / (valve.current_max - valve.threshold), 0.0, 1.0)
+    return valve.damping_min + (valve.damping_max - valve.damping_min) * opening
+
+
+def current_for_damping(damping: np.ndarray, valve: ValveParams) -> np.ndarray:
+    """Inverse valve map on [c_min, c_max]: the current that sets damping c (at c_min, the threshold)."""
+    opening = np.clip((damping - valve.damping_min) / (valve.damping_max - valve.damping_min), 0.0, 1.0)
+    return valve.threshold + opening * (valve.current_max - valve.threshold)
+
+
+def command_for_damping(damping: np.ndarray, valve: ValveParams) -> np.ndarray:
+    """The action in [−1, 1] (current 0…current_max) that asks the valve for damping c."""
+    return 2.0 * current_for_damping(damping, valve) / valve.current_max - 1.0
+
+
+def current_from_command(command: np.ndarray, valve: ValveParams) -> np.ndarray:
+    """Action in [−1, 1] → commanded current 0…current_max [A]."""
+    return 0.5 * (np.clip(command, -1.0, 1.0) + 1.0) * valve.current_max
+
+
+def valve_response(state: ValveState, current: np.ndarray, valve: ValveParams, dt: float, substeps: int) -> np.ndarray:
+    """Damping c [N s/m] (N, substeps) at the ends of `substeps` substeps of dt under a
+    commanded current (N,) held over them; advances `state` in place.
+
+    The lag is exact: i(t) = i_cmd + (i_0 − i_cmd) e^(−t/τ). Under a held command the
+    lagged current is monotone, and then the play operator's sequential update
+    e_k = clip(e_{k−1}, i_k − h/2, i_k + h/2) equals clip(e_0, i_k − h/2, i_k + h/2): one
+    vectorised expression for all substeps."""
+    decay = np.exp(-dt * np.arange(1, substeps + 1) / valve.time_constant)
+    lagged = current[:, None] + (state.lagged - current)[:, None] * decay
+    half = 0.5 * valve.hysteresis
+    effective = np.clip(state.effective[:, None], lagged - half, lagged + half)
+    state.lagged[:] = lagged[:, -1]
+    state.effective[:] = effective[:, -1]
+    return damping_from_current(effective, valve)
+
+
+# ------------------------------------------------------------------------------ body
+@dataclass(frozen=True)
+class HalfCarForces:
+    """Forces [N] and accelerations [m/s², rad/s²] of one substep (for sensors, rewards and
+    metrics). body_accel is the body's vertical acceleration above the front axle, ÿ + aθ̈:
+    where the body accelerometer sits and what the front suspension isolates."""
+
+    suspension: np.ndarray
+    damper: np.ndarray
+    front_tire: np.ndarray
+    rear_tire: np.ndarray
+    compression: np.ndarray
+    compression_rate: np.ndarray
+    heave_accel: np.ndarray
+    pitch_accel: np.ndarray
+    axle_accel: np.ndarray
+    endstop: np.ndarray
+    body_accel: np.ndarray
+
+
+def body_mass_matrix(params: TractorParams) -> np.ndarray:
+    """The body's 2×2 mass matrix M (heave, pitch) with the rigid rear axle (eq. 5)."""
+    m, b = params.rear_axle_mass, params.cg_to_rear
+    return np.array([[params.body_mass + m, -m * b], [-m * b, params.pitch_inertia + m * b * b]])
+
+
+def halfcar_forces(
+    state: HalfCarState,
+    damping: np.ndarray,
+    road_front: np.ndarray,
+    road_front_rate: np.ndarray,
+    road_rear: np.ndarray,
+    road_rear_rate: np.ndarray,
+    params: TractorParams,
+    gas: GasSpring,
+    mass_inverse: np.ndarray,
+) -> HalfCarForces:
+    """Forces and accelerations at the current state (eqs. 5–7). Road heights [m] and their
+    time rates [m/s] under the front and rear tires; damping c ≥ 0 [N s/m]."""
+    a, b = params.cg_to_front, params.cg_to_rear
+    compression = state.axle - (state.heave + a * state.pitch)
+    compression_rate = state.axle_rate - (state.heave_rate + a * state.pitch_rate)
+    damper = damping * compression_rate
+    endstop = endstop_force(compression, compression_rate, params)
+    suspension = spring_force(compression, params, gas) + damper + endstop
+    front_static = params.front_tire_load / params.tire_stiffness
+    rear_static = params.rear_tire_load / params.tire_stiffness
+    front_tire = tire_force(front_static + road_front - state.axle, road_front_rate - state.axle_rate, params)
+    rear_height = state.heave - b * state.pitch
+    rear_tire = tire_force(rear_static + road_rear - rear_height, road_rear_rate - (state.heave_rate - b * state.pitch_rate), params)
+    body_weight = (params.body_mass + params.rear_axle_mass) * G
+    force_heave = suspension + rear_tire - body_weight
+    moment_pitch = a * suspension - b * rear_tire + params.rear_axle_mass * G * b
+    heave_accel = mass_inverse[0, 0] * force_heave + mass_inverse[0, 1] * moment_pitch
+    pitch_accel = mass_inverse[1, 0] * force_heave + mass_inverse[1, 1] * moment_pitch
+    axle_accel = (front_tire - suspension) / params.front_axle_mass - G
+    body_accel = heave_accel + a * pitch_accel
+    return HalfCarForces(suspension, damper, front_tire, rear_tire, compression, compression_rate, heave_accel, pitch_accel, axle_accel, endstop, body_accel)
+
+
+def halfcar_step(state: HalfCarState, forces: HalfCarForces, dt: float) -> None:
+    """Semi-implicit Euler update of `state` in place from `forces` (computed at this state)."""
+    state.heave_rate += forces.heave_accel * dt
+    state.pitch_rate += forces.pitch_accel * dt
+    state.axle_rate += forces.axle_accel * dt
+    state.heave += state.heave_rate * dt
+    state.pitch += state.pitch_rate * dt
+    state.axle += state.axle_rate * dt
+
+
+def linear_matrices(params: TractorParams, damping: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(M, C, K) of the model linearised at rest in coordinates (y, θ, z_f), damper c."""
+    a, b = params.cg_to_front, params.cg_to_rear
+    k_s = params.linear_stiffness if params.spring_model == "linear" else gas_spring(params).stiffness
+    k_t, c_t = params.tire_stiffness, params.tire_damping
+    mass = np.zeros((3, 3))
+    mass[:2, :2] = body_mass_matrix(params)
+    mass[2, 2] = params.front_axle_mass
+    front_vec = np.array([-1.0, -a, 1.0])  # ∂s/∂q of the compression s = z_f − y − aθ
+    rear_vec = np.array([1.0, -b, 0.0])  # ∂/∂q of the rear wheel height y − bθ
+    tire_vec = np.array([0.0, 0.0, 1.0])  # ∂/∂q of the front wheel height
+
+    def assemble(k_susp: float, k_tire: float) -> np.ndarray:
+        return k_susp * np.outer(front_vec, front_vec) + k_tire * (np.outer(rear_vec, rear_vec) + np.outer(tire_vec, tire_vec))
+
+    return mass, assemble(damping, c_t), assemble(k_s, k_t)
+
+
+def modal_frequencies(params: TractorParams, damping: float = 0.0) -> np.ndarray:
+    """Modal frequencies [Hz] of the linearised tractor, ascending (bounce, pitch, wheel hop).
+
+    damping = 0: undamped natural frequencies (eigenvalues of M⁻¹K; the tire damping is
+    left out too). Otherwise the damped frequencies |Im s| of the state-space eigenvalues."""
+    mass, damp, stiff = linear_matrices(params, damping)
+    if damping == 0.0:
+        omega_sq = np.linalg.eigvals(np.linalg.solve(mass, stiff)).real
+        return np.sort(np.sqrt(omega_sq)) / (2 * np.pi)
+    n = mass.shape[0]
+    system = np.zeros((2 * n, 2 * n))
+    system[:n, n:] = np.eye(n)
+    system[n:, :n] = -np.linalg.solve(mass, stiff)
+    system[n:, n:] = -np.linalg.solve(mass, damp)
+    eig = np.linalg.eigvals(system)
+    return np.sort(np.abs(eig.imag[eig.imag > 0])) / (2 * np.pi)

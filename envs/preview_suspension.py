@@ -1,0 +1,605 @@
+"""chassis/PreviewSuspension-v0: semi-active front-axle damping of a tractor with LiDAR preview."""
+
+from __future__ import annotations
+
+from dataclasses import fields, replace
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.car import draw
+from envs.config import check_rates, choice, number, number_or_range, resolve_config
+from envs.core import rng
+from envs.core.halfcar import (
+    GasSpring,
+    HalfCarState,
+    TractorParams,
+    ValveParams,
+    ValveState,
+    body_mass_matrix,
+    command_for_damping,
+    current_for_damping,
+    damping_from_current,
+    current_from_command,
+    gas_spring,
+    halfcar_forces,
+    halfcar_step,
+    valve_response,
+)
+from envs.core.presets import TRACTOR_PROTO
+from envs.core.road_profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
+
+#: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
+#: G_d(n0) calibrated so that the passive tractor at 8 km/h gives Table 10's RMS body
+#: accelerations (tools/calibrate_surfaces.py; docs/calibration.md): classes A, A, A, B, C.
+SURFACES: dict[str, tuple[float, float]] = {
+    "pave": (1.5e-6, 2.0),
+    "bush": (2.73e-6, 2.0),
+    "offroad": (1.97e-5, 2.0),
+    "grass": (4.71e-5, 2.0),
+    "pebble": (1.35e-4, 2.0),
+}
+SURFACE_NAMES = tuple(SURFACES)
+#: Road grid spacing [m] and harmonic band [cycle/m]: wavelengths 0.2 m … 100 m (shorter ones
+#: are swallowed by the tire's contact patch).
+ROAD_DX = 0.05
+ROAD_BAND = (0.01, 5.0)
+#: The tractor starts with its rear axle this far onto the road; the profile fades in over
+#: TAPER metres from the front axle's start.
+START_MARGIN, TAPER = 1.0, 2.0
+MAX_BUMPS = 8
+#: Shortest road stretch per bump [m]: more than the preview window plus a bump's length.
+BUMP_SPACING = 10.0
+#: Observation scales.
+ACCEL_SCALE, PITCH_RATE_SCALE, DEFLECTION_RATE_SCALE, AXLE_ACCEL_SCALE = 2.0, 0.5, 0.5, 20.0
+SPEED_SCALE, PREVIEW_SCALE = 40.0 / 3.6, 0.1
+N_STATE_OBS = 8
+METRIC_NAMES = (
+    "rms_body_accel",
+    "rms_tire_force_dyn",
+    "rms_cg_accel",
+    "rms_axle_disp",
+    "max_deflection",
+    "endstop_hits",
+    "improvement_body_accel_pct",
+    "improvement_tire_force_pct",
+    "passive_rms_body_accel",
+    "passive_rms_tire_force_dyn",
+    "max_damper_power",
+)
+TRACTOR_FIELDS = tuple(f.name for f in fields(TractorParams) if f.name != "spring_model")
+
+
+def default_config() -> dict[str, Any]:
+    """Every keyword of PreviewSuspension-v0 with its default (the `default` scenario)."""
+    valve = ValveParams()
+    return {
+        "scenario": "default",
+        "surface": "random",
+        "speed_kmh": 8.0,
+        "bumps": 0,
+        "bump_height": (0.04, 0.08),
+        "bump_length": (0.4, 0.8),
+        "duration": 20.0,
+        "preview_window": (0.5, 5.0),
+        "preview_points": 32,
+        "lidar_noise": 0.003,
+        "lidar_frequency": 15.0,
+        "accel_noise_std": 0.0,
+        "spring_model": "gas",
+        "tractor_params": None,
+        "valve_time_constant": valve.time_constant,
+        "valve_hysteresis": valve.hysteresis,
+        "valve_threshold": valve.threshold,
+        "damping_min": valve.damping_min,
+        "damping_max": valve.damping_max,
+        "comfort_weight": 1.0,
+        "holding_weight": 1.0,
+        "travel_weight": 0.1,
+        "endstop_weight": 1.0,
+        "policy_frequency": 50,
+        "simulation_frequency": 1000,
+    }
+
+
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "default": {},
+    # Field work: any surface at 3–15 km/h, with speed bumps.
+    "field": {"speed_kmh": (3.0, 15.0), "bumps": 2},
+    # Lee-thesis Table 8: a paved road with bumps (the detection test drives it at 3, 5, 10 km/h).
+    "bumps": {"surface": "pave", "bumps": 3, "speed_kmh": 5.0},
+    # Road transport at up to 40 km/h on pavement.
+    "transport": {"surface": "pave", "speed_kmh": (20.0, 40.0), "bumps": 1},
+}
+
+
+def _tractor_params(key: str, value: Any) -> Any:
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise ValueError(f"{key}={value!r} is invalid: expected None or a dict of TractorParams fields")
+    for name, number_value in value.items():
+        if name not in TRACTOR_FIELDS:
+            raise ValueError(f"{key} field {name!r} is unknown; allowed: {sorted(TRACTOR_FIELDS)}")
+        number(1e-9, 1e12, low_open=True)(f"{key}[{name!r}]", number_value)
+    return dict(value)
+
+
+VALIDATORS = {
+    "scenario": choice(tuple(SCENARIOS)),
+    "surface": choice(("random",) + SURFACE_NAMES),
+    "speed_kmh": number_or_range(1.0, 40.0),
+    "bumps": number(0, MAX_BUMPS, integer=True),
+    "bump_height": number_or_range(0.005, 0.15),
+    "bump_length": number_or_range(0.2, 2.0),
+    "duration": number(1.0, 120.0),
+    "preview_window": number_or_range(0.0, 8.0),
+    "preview_points": number(2, 128, integer=True),
+    "lidar_noise": number(0.0, 0.05),
+    "lidar_frequency": number(1.0, 50.0),
+    "accel_noise_std": number(0.0, 5.0),
+    "spring_model": choice(("gas", "linear")),
+    "tractor_params": _tractor_params,
+    "valve_time_constant": number(1e-3, 1.0),
+    "valve_hysteresis": number(0.0, 0.5),
+    "valve_threshold": number(0.0, 1.4),
+    "damping_min": number(0.0, 1e5),
+    "damping_max": number(1.0, 2e5),
+    "comfort_weight": number(0.0, 100.0),
+    "holding_weight": number(0.0, 100.0),
+    "travel_weight": number(0.0, 100.0),
+    "endstop_weight": number(0.0, 100.0),
+    "policy_frequency": number(1, 1000, integer=True),
+    "simulation_frequency": number(100, 20000, integer=True),
+}
+
+
+def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """Validated configuration of PreviewSuspension-v0 (defaults ← scenario ← kwargs)."""
+    name = "PreviewSuspension-v0"
+    config = resolve_config(name, default_config(), VALIDATORS, SCENARIOS, kwargs)
+    check_rates(name, config)
+    low, high = config["preview_window"]
+    if not low < high:
+        raise ValueError(f"{name}: preview_window={config['preview_window']} is invalid: expected (near, far) with near < far")
+    if config["damping_min"] >= config["damping_max"]:
+        raise ValueError(f"{name}: damping_min={config['damping_min']} is invalid: expected below damping_max={config['damping_max']}")
+    if config["simulation_frequency"] / config["policy_frequency"] > 1000:
+        raise ValueError(f"{name}: simulation_frequency/policy_frequency is invalid: expected at most 1000 substeps")
+    return config
+
+
+def build_tractor(config: dict[str, Any]) -> tuple[TractorParams, ValveParams]:
+    """The tractor (preset plus `tractor_params` overrides, `spring_model`) and the valve."""
+    overrides = config["tractor_params"] or {}
+    cylinders = overrides.get("cylinders", TRACTOR_PROTO.cylinders)
+    if "cylinders" in overrides and not float(cylinders).is_integer():
+        raise ValueError(f"tractor_params['cylinders']={cylinders!r} is invalid: expected an integer")
+    tractor = replace(TRACTOR_PROTO, spring_model=config["spring_model"], **overrides)
+    valve = ValveParams(
+        threshold=config["valve_threshold"],
+        hysteresis=config["valve_hysteresis"],
+        time_constant=config["valve_time_constant"],
+        damping_min=config["damping_min"],
+        damping_max=config["damping_max"],
+    )
+    return tractor, valve
+
+
+class SuspensionTractor:
+    """Public data of the tractor a controller may read (its engineer knows them)."""
+
+    def __init__(self, tractor: TractorParams, valve: ValveParams, distances: np.ndarray, scan_period: float):
+        self.params = tractor
+        self.valve = valve
+        self.preview_distances = distances
+        self.scan_period = scan_period
+
+
+class PreviewSuspensionTask:
+    """Batched task logic of PreviewSuspension-v0; the single env is a batch of one.
+
+    Physics rows are (N, 2): column 0 is the controlled tractor, column 1 its passive twin
+    (fixed damping `passive_damping`) on the same road, for the improvement metrics."""
+
+    def __init__(self, num_envs: int, config: dict[str, Any]):
+        self.num_envs = num_envs
+        self.config = config
+        self.tractor, self.valve = build_tractor(config)
+        try:
+            self.gas: GasSpring | None = gas_spring(self.tractor) if config["spring_model"] == "gas" else None
+        except ValueError as err:
+            raise ValueError(f"PreviewSuspension-v0: tractor_params invalid: {err}") from None
+        self.mass_inverse = np.linalg.inv(body_mass_matrix(self.tractor))
+        self.dt = 1.0 / config["policy_frequency"]
+        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
+        self.sub_dt = self.dt / self.n_substeps
+        self.scan_period = 1.0 / config["lidar_frequency"]
+        self.distances = np.linspace(*config["preview_window"], config["preview_points"])
+        self.vehicle = SuspensionTractor(self.tractor, self.valve, self.distances, self.scan_period)
+        self.start = START_MARGIN + self.tractor.wheelbase  # front axle's start on the road [m]
+        top_speed = config["speed_kmh"][1] / 3.6
+        road_length = self.start + top_speed * config["duration"] + config["preview_window"][1] + 2.0
+        self.grid = int(np.ceil(road_length / ROAD_DX / 2)) * 2
+        self.max_steps = max(int(round(config["duration"] / self.dt)), 1)
+        n = num_envs
+        self.heights = np.zeros((n, self.grid))
+        self.speed = np.ones(n)
+        self.surface = np.zeros(n, dtype=np.int64)
+        self.bump_start = np.full((n, MAX_BUMPS), -np.inf)
+        self.bump_end = np.full((n, MAX_BUMPS), -np.inf)
+        self.state = HalfCarState.zeros((n, 2))
+        self.valve_state = ValveState(np.zeros(n), np.zeros(n))
+        self.damping = np.full((n, 2), self.tractor.passive_damping)
+        self.streams = rng.seed_states(np.arange(n))
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.scan = np.zeros((n, config["preview_points"]))
+        self.scan_index = np.zeros(n, dtype=np.int64)  # scans taken so far in the episode
+        self.prev_action = np.zeros((n, 1))
+        self.last = {key: np.zeros((n, 2)) for key in ("body_accel", "axle_accel", "compression", "compression_rate", "front_tire")}
+        buffered = ("body_accel", "heave_accel", "axle_accel", "compression", "compression_rate", "front_tire")
+        # Substep samples (N, 2, K): reduced along the contiguous last axis, so a row's sums
+        # are the same in a batch of one and of N (the vector-equals-single contract).
+        self.buffers = {key: np.zeros((n, 2, self.n_substeps)) for key in buffered}
+        self.wheel_offset = np.array([0.0, -self.tractor.wheelbase])
+        self.sums = {key: np.zeros((n, 2)) for key in ("accel_sq", "cg_accel_sq", "tire_sq", "deflection_sq", "max_deflection", "hits")}
+        self.in_stop = np.zeros((n, 2), dtype=bool)
+        self.max_power = np.zeros(n)
+        self.dt_column = np.full(n, self.dt)
+        obs_dim = N_STATE_OBS + config["preview_points"]
+        self.obs = np.zeros((n, obs_dim), dtype=np.float32)
+        self.obs_high = np.concatenate([[5.0, 5.0, 2.0, 5.0, 5.0, 1.0, 1.0, 1.0], np.full(config["preview_points"], 5.0)]).astype(np.float32)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.single_observation_space = box(self.obs_high)
+        self.primary_metric = ("improvement_body_accel_pct", 1.0)
+        self.passive_current = float(current_for_damping(np.array(self.tractor.passive_damping), self.valve))
+        # The twin's damping is what the valve gives at the passive current (equal to
+        # passive_damping up to rounding): a controller commanding it matches the twin exactly.
+        self.passive_twin_damping = float(damping_from_current(np.array(self.passive_current), self.valve))
+
+    # ---------------------------------------------------------------- reset
+    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
+        self.streams[index] = rng.seed_states(seeds)
+
+    def reset(self, index: np.ndarray) -> None:
+        """Draw new episodes (surface, speed, road, bumps) for rows `index`; start at rest."""
+        cfg = self.config
+        phases_count = self.grid // 2 + 1
+        self.streams[index], u = rng.uniform(self.streams[index], 2 + 3 * MAX_BUMPS + phases_count)
+        if cfg["surface"] == "random":
+            self.surface[index] = np.minimum((u[:, 0] * len(SURFACE_NAMES)).astype(np.int64), len(SURFACE_NAMES) - 1)
+        else:
+            self.surface[index] = SURFACE_NAMES.index(cfg["surface"])
+        self.speed[index] = draw(cfg["speed_kmh"], u[:, 1]) / 3.6
+        g0, waviness = np.array([SURFACES[name] for name in SURFACE_NAMES])[self.surface[index]].T
+        heights = random_profiles(u[:, 2 + 3 * MAX_BUMPS :], g0, waviness, ROAD_DX, ROAD_BAND)
+        taper(heights, ROAD_DX, self.start, TAPER)
+        centers, height, length = self._draw_bumps(index, u[:, 2 : 2 + 3 * MAX_BUMPS].reshape(-1, MAX_BUMPS, 3))
+        add_bumps(heights, ROAD_DX, centers, height, length)
+        self.heights[index] = heights
+        self.bump_start[index], self.bump_end[index] = bump_spans(centers, height, length)
+        for array in self.state.arrays():
+            array[index] = 0.0
+        self.valve_state.lagged[index] = self.passive_current
+        self.valve_state.effective[index] = self.passive_current
+        self.damping[index] = self.passive_twin_damping
+        self.steps[index] = 0
+        self.scan_index[index] = 0
+        self.prev_action[index] = command_for_damping(np.array(self.tractor.passive_damping), self.valve)
+        for store in (self.last, self.sums):
+            for array in store.values():
+                array[index] = 0.0
+        self.in_stop[index] = False
+        self.max_power[index] = -np.inf
+        self._take_scans(index)
+        self._observe(index)
+
+    def _draw_bumps(self, index: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Bump centres, heights, lengths (n, MAX_BUMPS): up to `bumps` of them, one per
+        equal stretch of the front axle's travel (placed in its middle half), beyond the
+        preview's reach at the start. Stretches are at least BUMP_SPACING long, so fewer
+        bumps fit a short drive (one bump in the preview window at a time)."""
+        cfg = self.config
+        first = self.start + cfg["preview_window"][1] + 3.0
+        last = self.start + self.speed[index] * cfg["duration"] - 3.0
+        span = np.maximum(last - first, 0.0)[:, None]
+        count = np.minimum(cfg["bumps"], np.floor(span / BUMP_SPACING))
+        stretch = span / np.maximum(count, 1)
+        slot = np.arange(MAX_BUMPS)[None, :]
+        centers = first + stretch * (slot + 0.25 + 0.5 * u[..., 0])
+        used = slot < count
+        height = np.where(used, draw(cfg["bump_height"], u[..., 1]), 0.0)
+        length = draw(cfg["bump_length"], u[..., 2])
+        return centers, height, length
+
+    # ---------------------------------------------------------------- step
+    def front_position(self, index: Any = slice(None), time: np.ndarray | None = None) -> np.ndarray:
+        """Road position of the front axle [m] at `time` (default: now) for rows `index`."""
+        t = self.steps[index] * self.dt if time is None else time
+        return self.start + self.speed[index] * t
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
+        action = np.clip(action, -1.0, 1.0)
+        tractor, k_sub = self.tractor, self.n_substeps
+        current = current_from_command(action[:, 0], self.valve)
+        damping = valve_response(self.valve_state, current, self.valve, self.sub_dt, k_sub)
+        # Road under both axles for every substep in one lookup: (N, 2, K) flattened.
+        times = self.steps[:, None] * self.dt + self.sub_dt * np.arange(k_sub)
+        x = (self.start + self.speed[:, None] * times)[:, None, :] + self.wheel_offset[None, :, None]
+        z, slope = profile_at(self.heights, ROAD_DX, x.reshape(self.num_envs, -1))
+        z = z.reshape(x.shape)
+        rate = slope.reshape(x.shape) * self.speed[:, None, None]
+        buffers = self.buffers
+        for k in range(k_sub):
+            self.damping[:, 0] = damping[:, k]
+            f = halfcar_forces(self.state, self.damping, z[:, :1, k], rate[:, :1, k], z[:, 1:, k], rate[:, 1:, k], tractor, self.gas, self.mass_inverse)
+            halfcar_step(self.state, f, self.sub_dt)
+            for key, buffer in buffers.items():
+                buffer[:, :, k] = getattr(f, key)
+        self.steps += 1
+        self.prev_action = action
+        parts = self._accumulate(damping)
+        self._take_scans(np.flatnonzero(self._latest_tick() >= self.scan_index))
+        self._observe(slice(None))
+        reward = sum(parts.values())
+        truncated = self.steps >= self.max_steps
+        return self.obs, reward, np.zeros_like(truncated), truncated, parts
+
+    def _accumulate(self, damping: np.ndarray) -> dict[str, np.ndarray]:
+        """Statistics of the step's substeps (both columns) and the controlled tractor's
+        reward components (means over the substeps)."""
+        cfg, tractor, b = self.config, self.tractor, self.buffers
+        static_front = tractor.front_tire_load
+        tire_dyn = b["front_tire"] - static_front
+        s = self.sums
+        s["accel_sq"] += np.sum(b["body_accel"] ** 2, axis=-1)
+        s["cg_accel_sq"] += np.sum(b["heave_accel"] ** 2, axis=-1)
+        s["tire_sq"] += np.sum(tire_dyn**2, axis=-1)
+        s["deflection_sq"] += np.sum(b["compression"] ** 2, axis=-1)
+        np.maximum(s["max_deflection"], np.abs(b["compression"]).max(axis=-1), out=s["max_deflection"])
+        contact = np.abs(b["compression"]) > tractor.travel
+        before = np.concatenate([self.in_stop[..., None], contact[..., :-1]], axis=-1)
+        s["hits"] += (contact & ~before).sum(axis=-1)
+        self.in_stop = contact[..., -1]
+        # Damper power input c·ṡ·(−ṡ): never positive for c ≥ 0 (checked by the tests).
+        power = -damping * b["compression_rate"][:, 0] ** 2
+        self.max_power = np.maximum(self.max_power, power.max(axis=-1))
+        for key in self.last:
+            self.last[key][:] = b[key][..., -1]
+        return {
+            "reward_comfort": -cfg["comfort_weight"] * np.mean(b["body_accel"][:, 0] ** 2, axis=-1),
+            "reward_road_holding": -cfg["holding_weight"] * np.mean((tire_dyn[:, 0] / static_front) ** 2, axis=-1),
+            "reward_travel": -cfg["travel_weight"] * np.mean((b["compression"][:, 0] / tractor.travel) ** 2, axis=-1),
+            "reward_endstop": -cfg["endstop_weight"] * np.mean(contact[:, 0], axis=-1),
+        }
+
+    def _latest_tick(self, index: Any = slice(None)) -> np.ndarray:
+        """Index of the latest LiDAR tick (k/lidar_frequency) at or before now."""
+        return np.floor(self.steps[index] * self.dt / self.scan_period + 1e-9).astype(np.int64)
+
+    def _take_scans(self, index: np.ndarray) -> None:
+        """The latest LiDAR scan of rows `index`, taken at its tick's instant, with noise."""
+        if index.size == 0:
+            return
+        tick = self._latest_tick(index)
+        t = tick * self.scan_period
+        x_front = self.front_position(index, t)
+        scan = preview_scan(self.heights[index], ROAD_DX, x_front, self.distances)
+        if self.config["lidar_noise"] > 0:
+            self.streams[index], z = rng.normal(self.streams[index], self.scan.shape[1])
+            scan = scan + self.config["lidar_noise"] * z
+        self.scan[index] = scan
+        self.scan_index[index] = tick + 1
+
+    def _observe(self, index: Any) -> None:
+        """Sensors → scaled observation for rows `index` (state of the controlled tractor)."""
+        last = self.last
+        accel = last["body_accel"][index, 0]
+        if self.config["accel_noise_std"] > 0:
+            rows = np.arange(self.num_envs)[index]
+            self.streams[rows], z = rng.normal(self.streams[rows], 2)
+            accel = accel + self.config["accel_noise_std"] * z[:, 0]
+            axle_accel = last["axle_accel"][index, 0] + self.config["accel_noise_std"] * z[:, 1]
+        else:
+            axle_accel = last["axle_accel"][index, 0]
+        scan_time = (self.scan_index[index] - 1) * self.scan_period
+        obs = self.obs
+        obs[index, 0] = accel / ACCEL_SCALE
+        obs[index, 1] = self.state.pitch_rate[index, 0] / PITCH_RATE_SCALE
+        obs[index, 2] = last["compression"][index, 0] / self.tractor.travel
+        obs[index, 3] = last["compression_rate"][index, 0] / DEFLECTION_RATE_SCALE
+        obs[index, 4] = axle_accel / AXLE_ACCEL_SCALE
+        obs[index, 5] = self.speed[index] / SPEED_SCALE
+        obs[index, 6] = self.prev_action[index, 0]
+        obs[index, 7] = (self.steps[index] * self.dt - scan_time) / self.scan_period
+        obs[index, N_STATE_OBS:] = self.scan[index] / PREVIEW_SCALE
+        np.minimum(obs, self.obs_high, out=obs)
+        np.maximum(obs, -self.obs_high, out=obs)
+
+    def step_info(self) -> dict[str, np.ndarray]:
+        """Per-step info: the control period and the scan's age in seconds."""
+        return {"dt": self.dt_column.copy()}
+
+    # ---------------------------------------------------------------- metrics
+    def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
+        """Reward-independent metrics (SI units) of rows `index`; column 1 is the passive twin."""
+        count = np.maximum(self.steps[index], 1)[:, None] * self.n_substeps
+        s = self.sums
+        accel = np.sqrt(s["accel_sq"][index] / count)
+        tire = np.sqrt(s["tire_sq"][index] / count)
+        return {
+            "rms_body_accel": accel[:, 0],
+            "rms_tire_force_dyn": tire[:, 0],
+            "rms_cg_accel": np.sqrt(s["cg_accel_sq"][index, 0] / count[:, 0]),
+            "rms_axle_disp": np.sqrt(s["deflection_sq"][index, 0] / count[:, 0]),
+            "max_deflection": s["max_deflection"][index, 0],
+            "endstop_hits": s["hits"][index, 0],
+            "improvement_body_accel_pct": 100.0 * (1.0 - accel[:, 0] / accel[:, 1]),
+            "improvement_tire_force_pct": 100.0 * (1.0 - tire[:, 0] / tire[:, 1]),
+            "passive_rms_body_accel": accel[:, 1],
+            "passive_rms_tire_force_dyn": tire[:, 1],
+            "max_damper_power": self.max_power[index],
+        }
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals of the controlled tractor for plots: not seen by controllers."""
+        x = self.front_position()
+        z, _ = profile_at(self.heights, ROAD_DX, x[:, None])
+        return {
+            "time": self.steps * self.dt,
+            "road_height": z[:, 0],
+            "body_accel": self.last["body_accel"][:, 0].copy(),
+            "passive_body_accel": self.last["body_accel"][:, 1].copy(),
+            "deflection": self.last["compression"][:, 0].copy(),
+            "damping": self.damping[:, 0].copy(),
+            "tire_force_dyn": self.last["front_tire"][:, 0] - self.tractor.front_tire_load,
+        }
+
+    def render_frame(self, i: int) -> np.ndarray:
+        from envs.render_preview_suspension import render_frame
+
+        return render_frame(self, i)
+
+
+def decode_observation(obs: np.ndarray, tractor: SuspensionTractor) -> dict[str, np.ndarray]:
+    """Physical signals (SI units) of an observation batch (N, obs_dim): what a controller reads."""
+    obs = np.asarray(obs, dtype=np.float64)
+    return {
+        "body_accel": obs[:, 0] * ACCEL_SCALE,
+        "pitch_rate": obs[:, 1] * PITCH_RATE_SCALE,
+        "deflection": obs[:, 2] * tractor.params.travel,
+        "deflection_rate": obs[:, 3] * DEFLECTION_RATE_SCALE,
+        "axle_accel": obs[:, 4] * AXLE_ACCEL_SCALE,
+        "speed": obs[:, 5] * SPEED_SCALE,
+        "previous_action": obs[:, 6],
+        "scan_age": obs[:, 7] * tractor.scan_period,
+        "scan": obs[:, N_STATE_OBS:] * PREVIEW_SCALE,
+    }
+
+
+def make_task(num_envs: int, kwargs: dict[str, Any]) -> PreviewSuspensionTask:
+    return PreviewSuspensionTask(num_envs, make_config(kwargs))
+
+
+class PreviewSuspensionEnv(TaskEnv):
+    """
+    ## Description
+
+    Semi-active damping of an agricultural tractor's hydro-pneumatic front axle with LiDAR
+    road preview (Lee-thesis, DESIGN §2.6). The tractor drives at constant speed over a
+    random road; the agent sets the front damper's proportional valve each control step.
+    The thesis schedules the damping on a LiDAR road-roughness index and softens it ahead
+    of detected bumps (the `roughness`, `bump_preview` and `preview_semi_active`
+    baselines); `skyhook` is the classic semi-active reference.
+
+    Physics (envs.core.halfcar, eqs. 5–7, Table 9): body heave and pitch with the rear axle
+    rigidly attached (a tractor has no rear suspension), front axle mass on unilateral
+    tires; the front suspension is the two-cylinder gas spring (polytropic, accumulators
+    precharged 15 and 50 bar, k ≈ 2.9e5 N/m at rest) with ±55 mm travel and rubber end
+    stops; the valve (Table 2) maps current to damping c ∈ [5e3, 3e4] N s/m through its
+    575 mA threshold, a 35 mA hysteresis and a 30 ms lag, so the damper only dissipates.
+    Modes at rest: 1.41 Hz bounce, 2.09 Hz pitch, 7.0 Hz wheel hop. Roads
+    (envs.core.road_profiles): ISO 8608 profiles (w = 2) per surface, calibrated to Table
+    10's passive accelerations, plus cos² speed bumps; the rear tire follows the front's
+    track one wheelbase later. Every episode also simulates a passive twin (c = 1.5e4 N s/m)
+    on the same road, for the improvement metrics of Tables 10 and 11.
+
+    ## Action Space
+
+    `Box(-1, 1, (1,), float32)`: the valve current, −1 → 0 A, +1 → 1.5 A. Below the 575 mA
+    threshold (action < −0.23) the valve is fully open (c_min); above it c rises linearly
+    to c_max. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
+    `envs.core.halfcar.command_for_damping` gives the action for a wanted c.
+
+    ## Observation Space
+
+    `Box(-high, high, (8 + preview_points,), float32)`, clipped to the bounds:
+
+    | Index | Observation | Unit | Scaling | Bound |
+    |---|---|---|---|---|
+    | 0 | body vertical acceleration above the front axle | m/s² | / 2 | ±5 |
+    | 1 | pitch rate | rad/s | / 0.5 | ±5 |
+    | 2 | front suspension deflection (compression +) | m | / 0.055 | ±2 |
+    | 3 | deflection rate | m/s | / 0.5 | ±5 |
+    | 4 | front axle vertical acceleration | m/s² | / 20 | ±5 |
+    | 5 | driving speed V | m/s | / 11.1 (40 km/h) | ±1 |
+    | 6 | previous (clipped) action | – | 1 | ±1 |
+    | 7 | age of the latest LiDAR scan | s | / scan period (1/15 s) | ±1 |
+    | 8… | latest scan: road heights at `preview_points` distances over `preview_window` ahead of the front axle, relative to the road under it, with noise | m | / 0.1 | ±5 |
+
+    Accelerations are the last physics substep's; the scan is refreshed at
+    `lidar_frequency` (15 Hz) and held in between. `envs.preview_suspension.decode_observation`
+    returns the physical signals. The roughness index and the bump detector
+    (`envs.core.road_sensing`) are computed by the baselines from the same scans.
+
+    ## Rewards
+
+    Mean over the step's substeps of the controlled tractor's
+    −comfort_weight·a_body² (`info["reward_comfort"]`, a in m/s²)
+    −holding_weight·(ΔF_tire/F_static)² (`info["reward_road_holding"]`, front tire dynamic
+    force over its static load) −travel_weight·(s/0.055 m)² (`info["reward_travel"]`)
+    −endstop_weight·[|s| > 0.055 m] (`info["reward_endstop"]`); weights 1, 1, 0.1, 1.
+
+    ## Starting State
+
+    At rest in static equilibrium (the valve at the passive damping's current) with the rear
+    axle 1 m onto the road; the profile fades in over the first 2 m ahead of the front axle,
+    so the start carries no transient. Surface, speed, road and bumps are drawn per episode.
+
+    ## Episode End
+
+    Truncation after `duration` (20 s); no termination. At the last step
+    `info["episode_metrics"]` holds (controlled tractor, SI units): `rms_body_accel` (above
+    the front axle, m/s²), `rms_tire_force_dyn` (front, N), `rms_cg_accel` (heave at the
+    body's CG), `rms_axle_disp` (RMS front suspension deflection, m), `max_deflection` (m),
+    `endstop_hits` (contacts begun), `improvement_body_accel_pct` and
+    `improvement_tire_force_pct` (100·(1 − controlled/passive) against the passive twin on
+    the same road: Tables 10/11's improvement), `passive_rms_body_accel`,
+    `passive_rms_tire_force_dyn` and `max_damper_power` (largest damper power input over the
+    substeps, W: ≤ 0, the damper never adds energy). There is no physical-limit oracle.
+
+    ## Arguments
+
+    | Keyword | Default | Meaning |
+    |---|---|---|
+    | `scenario` | `"default"` | `"default"`, `"field"` (3–15 km/h, 2 bumps), `"bumps"` (pave, 3 bumps, 5 km/h: Table 8), `"transport"` (pave, 20–40 km/h, 1 bump) |
+    | `surface` | `"random"` | `"pave"`, `"bush"`, `"offroad"`, `"grass"`, `"pebble"` or `"random"` (uniform per episode) |
+    | `speed_kmh` | 8.0 | driving speed [km/h], a number or a (lo, hi) range (1–40) |
+    | `bumps` | 0 | speed bumps per episode (0–8; at most one per 10 m of travel) |
+    | `bump_height`, `bump_length` | (0.04, 0.08), (0.4, 0.8) | cos² bump height and length [m], numbers or ranges |
+    | `duration` | 20.0 | episode length [s] |
+    | `preview_window` | (0.5, 5.0) | (near, far) distances of the scan ahead of the front axle [m] |
+    | `preview_points` | 32 | height samples per scan |
+    | `lidar_noise` | 0.003 | height noise std of each sample [m] |
+    | `lidar_frequency` | 15.0 | scan rate [Hz] (SICK TiM551) |
+    | `accel_noise_std` | 0.0 | accelerometer noise std [m/s²] |
+    | `spring_model` | `"gas"` | `"gas"` (polytropic cylinders) or `"linear"` (k_f = 3.0e5 N/m) |
+    | `tractor_params` | None | dict of `TractorParams` field overrides (masses, geometry, tire, gas spring, end stops, passive damping) |
+    | `valve_time_constant`, `valve_hysteresis`, `valve_threshold` | 0.03 s, 0.035 A, 0.575 A | valve lag, hysteresis, threshold current |
+    | `damping_min`, `damping_max` | 5e3, 3e4 | valve damping range [N s/m] |
+    | `comfort_weight`, `holding_weight`, `travel_weight`, `endstop_weight` | 1, 1, 0.1, 1 | reward weights |
+    | `policy_frequency`, `simulation_frequency` | 50, 1000 | control and physics rates [Hz] |
+
+    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
+
+    ## Vectorized environment
+
+    `gym.make_vec("chassis/PreviewSuspension-v0", num_envs=N, vectorization_mode="vector_entry_point")`
+    returns `PreviewSuspensionVectorEnv`: the same batched core with N rows, same-step
+    autoreset. Sub-env i reset with seed s behaves exactly like this env reset with seed s + i.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    make_task = staticmethod(make_task)
+
+
+class PreviewSuspensionVectorEnv(TaskVectorEnv):
+    """Native batched PreviewSuspension-v0 (see `PreviewSuspensionEnv`). Same-step autoreset."""
+
+    make_task = staticmethod(make_task)

@@ -1,0 +1,205 @@
+"""chassis/PreviewSuspension-v0: API contracts, Table 10 calibration, metrics, vectorisation,
+validation, robustness, integration accuracy."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from agents.evaluation import rollout
+from baselines.suspension import Passive
+from env_checks import assert_passes_env_checkers, assert_vector_matches_singles
+from envs.core.halfcar import command_for_damping
+from envs.preview_suspension import METRIC_NAMES, SURFACE_NAMES, PreviewSuspensionEnv, PreviewSuspensionVectorEnv, decode_observation
+
+ENV_ID = "chassis/PreviewSuspension-v0"
+#: Lee-thesis Table 10, passive RMS body acceleration [m/s²].
+TABLE10_PASSIVE = {"pave": 0.03415, "bush": 0.04606, "offroad": 0.12386, "grass": 0.19148, "pebble": 0.32429}
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"scenario": "field", "accel_noise_std": 0.05, "spring_model": "linear"}])
+def test_env_checkers(kwargs):
+    assert_passes_env_checkers(ENV_ID, PreviewSuspensionEnv, kwargs)
+
+
+def test_registration_spaces_and_render():
+    assert isinstance(gym.make("envs:chassis/PreviewSuspension-v0").unwrapped, PreviewSuspensionEnv)
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", preview_points=16)
+    assert isinstance(vec, PreviewSuspensionVectorEnv)
+    assert vec.single_action_space.shape == (1,) and vec.single_observation_space.shape == (8 + 16,)
+    env = gym.make(ENV_ID, render_mode="rgb_array", scenario="bumps")
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step([0.0])
+    frame = env.render()
+    assert frame.ndim == 3 and frame.std() > 10
+
+
+def passive_metrics(episodes: int = 16, seed: int = 0, **kwargs) -> dict:
+    vec = gym.make_vec(ENV_ID, num_envs=episodes, vectorization_mode="vector_entry_point", **kwargs)
+    return rollout(vec, Passive(vec), seed=seed).metrics
+
+
+def test_table10_passive_body_acceleration_orders_and_magnitudes():
+    """Passive RMS body acceleration at the default 8 km/h orders like Table 10 (pebble >
+    grass > offroad > bush > pave) with its magnitudes (the surfaces are calibrated to
+    them on seeds 0–31: here fresh seeds, within 10 %)."""
+    rms = {name: float(np.mean(passive_metrics(seed=1000, surface=name)["rms_body_accel"])) for name in SURFACE_NAMES}
+    order = sorted(rms, key=rms.get, reverse=True)
+    assert order == ["pebble", "grass", "offroad", "bush", "pave"]
+    for name, value in rms.items():
+        assert 0.03 <= value <= 0.4
+        assert value == pytest.approx(TABLE10_PASSIVE[name], rel=0.10)
+
+
+def test_passive_controller_equals_its_passive_twin_exactly():
+    """The valve starts at the passive damping's current: commanding it keeps c constant,
+    so the controlled tractor and the passive twin are the same simulation."""
+    m = passive_metrics(episodes=4, surface="random", scenario="field")
+    np.testing.assert_array_equal(m["rms_body_accel"], m["passive_rms_body_accel"])
+    np.testing.assert_array_equal(m["improvement_body_accel_pct"], 0.0)
+    assert set(METRIC_NAMES) <= set(m)
+
+
+def test_rear_wheel_follows_the_front_track_a_wheelbase_later():
+    env = PreviewSuspensionEnv(surface="pebble")
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    from envs.core.road_profiles import profile_at
+    from envs.preview_suspension import ROAD_DX
+
+    t = np.array([[3.0]])
+    delay = task.tractor.wheelbase / task.speed[0]
+    front = profile_at(task.heights, ROAD_DX, task.start + task.speed[0] * (t - delay))[0]
+    rear = profile_at(task.heights, ROAD_DX, task.start + task.speed[0] * t - task.tractor.wheelbase)[0]
+    assert rear[0, 0] == pytest.approx(front[0, 0], abs=1e-12)
+
+
+def test_observation_decodes_to_the_physical_signals():
+    env = PreviewSuspensionEnv(scenario="field", lidar_noise=0.0)
+    obs, _ = env.reset(seed=2)
+    for _ in range(37):
+        obs, *_ = env.step(np.array([0.3]))
+    task = env.unwrapped.task
+    signals = decode_observation(obs[None, :], task.vehicle)
+    assert signals["deflection"][0] == pytest.approx(task.last["compression"][0, 0], rel=1e-6, abs=1e-9)
+    assert signals["speed"][0] == pytest.approx(task.speed[0], rel=1e-6)
+    assert signals["previous_action"][0] == pytest.approx(0.3)
+    assert 0.0 <= signals["scan_age"][0] < task.scan_period
+    x_scan = task.front_position(np.array([0]), np.array([37 * task.dt - signals["scan_age"][0]]))
+    from envs.core.road_profiles import preview_scan
+    from envs.preview_suspension import ROAD_DX
+
+    np.testing.assert_allclose(signals["scan"][0], preview_scan(task.heights, ROAD_DX, x_scan, task.distances)[0], atol=1e-6)
+
+
+def test_firm_damping_reduces_deflection_and_soft_damping_hurts_comfort():
+    firm, soft = [], []
+    for damping, out in ((3e4, firm), (5e3, soft)):
+        vec = gym.make_vec(ENV_ID, num_envs=4, vectorization_mode="vector_entry_point", surface="grass")
+        rollout(vec, Passive(vec, damping=damping), seed=0)
+        out.append(rollout(vec, Passive(vec, damping=damping), seed=0).metrics)
+    passive = passive_metrics(episodes=4, surface="grass")
+    assert np.all(firm[0]["max_deflection"] < passive["max_deflection"])
+    assert np.all(soft[0]["max_deflection"] > passive["max_deflection"])
+    assert np.all(soft[0]["improvement_body_accel_pct"] < 0)
+
+
+def test_vector_sub_env_equals_single_env_step_by_step():
+    kwargs = dict(scenario="field", duration=1.0, speed_kmh=(3.0, 40.0), accel_noise_std=0.02)
+    n, seed = 3, 5
+    vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [PreviewSuspensionEnv(**kwargs) for _ in range(n)]
+    ends = assert_vector_matches_singles(vec, singles, seed, lambda rng: rng.uniform(-1, 1, (n, 1)), 120)
+    assert ends >= 2 * n
+
+
+def test_invalid_input_is_rejected_with_a_clear_message():
+    for kwargs, words in (
+        ({"surface": "ice"}, "surface"),
+        ({"speed_kmh": 60.0}, "speed_kmh"),
+        ({"preview_window": (5.0, 1.0)}, "preview_window"),
+        ({"damping_min": 4e4}, "damping_min"),
+        ({"tractor_params": {"wheel_count": 4}}, "wheel_count"),
+        ({"tractor_params": {"body_mass": -1.0}}, "body_mass"),
+        ({"tractor_params": {"rod_pressure": 1e5}}, "precharge"),
+        ({"simulation_frequency": 525}, "simulation_frequency"),
+        ({"bumps": 1.5}, "bumps"),
+        ({"damper": 1.0}, "unknown"),
+    ):
+        with pytest.raises(ValueError, match=words):
+            PreviewSuspensionEnv(**kwargs)
+    env = PreviewSuspensionEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.array([np.nan]))
+
+
+@settings(max_examples=10, deadline=None)
+@given(spring=st.sampled_from(["gas", "linear"]), edge=st.sampled_from([0, 1]), seed=st.integers(0, 2**31))
+def test_no_nan_at_the_parameter_edges(spring, edge, seed):
+    """Bang-bang valve commands over the roughest surface with the tallest, shortest bumps
+    at the lowest and highest speeds and valve settings: every state stays finite and the
+    buffers keep the travel bounded."""
+    kwargs = dict(surface="pebble", bumps=8, bump_height=0.15, bump_length=0.2, duration=4.0, speed_kmh=(1.0, 40.0)[edge], spring_model=spring)
+    kwargs.update(dict(valve_time_constant=(1e-3, 1.0)[edge], damping_min=(0.0, 2e4)[edge], damping_max=(1.0, 2e5)[edge], lidar_noise=(0.0, 0.05)[edge]))
+    env = PreviewSuspensionEnv(**kwargs)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    task = env.unwrapped.task
+    for _ in range(200):
+        obs, reward, _, truncated, info = env.step(rng.choice([-1.0, 1.0], 1))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        assert all(np.all(np.isfinite(a)) for a in task.state.arrays())
+    assert info["episode_metrics"]["max_deflection"] < task.tractor.travel + 0.05
+    assert info["episode_metrics"]["max_damper_power"] <= 0.0
+
+
+def test_damper_power_stays_non_positive_under_any_command():
+    """Energy check through the env: the largest damper power input over every substep of
+    random valve commands on bumpy roads is ≤ 0 W."""
+    vec = gym.make_vec(ENV_ID, num_envs=8, vectorization_mode="vector_entry_point", scenario="field", speed_kmh=(3.0, 40.0))
+    vec.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(999):
+        vec.step(rng.uniform(-1, 1, (8, 1)))
+    _, _, _, truncated, info = vec.step(rng.uniform(-1, 1, (8, 1)))
+    assert truncated.all()
+    power = info["final_info"]["episode_metrics"]["max_damper_power"]
+    assert np.all(power <= 0.0) and np.all(np.isfinite(power))
+
+
+def test_default_substep_matches_a_fine_reference():
+    """Metrics at the default 1 kHz physics against 4 kHz, on pebble, on bumps at 10 km/h and
+    in transport at up to 40 km/h, under a fixed soft and a fixed firm valve: within 1 %
+    (measured ≤ 0.7 %; at 500 Hz up to 2 %)."""
+    for kwargs in ({"surface": "pebble"}, {"scenario": "bumps", "speed_kmh": 10.0}, {"scenario": "transport"}):
+        for damping in (5e3, 3e4):
+            out = []
+            for frequency in (1000, 4000):
+                vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", simulation_frequency=frequency, duration=10.0, **kwargs)
+                assert frequency != 1000 or vec.unwrapped.config["simulation_frequency"] == 1000  # the default
+                vec.reset(seed=0)
+                command = np.full((2, 1), command_for_damping(np.array(damping), vec.unwrapped.task.valve))
+                out.append(rollout(vec, _Constant(command), seed=0).metrics)
+            for key in ("rms_body_accel", "rms_tire_force_dyn", "max_deflection"):
+                np.testing.assert_allclose(out[0][key], out[1][key], rtol=0.01)
+
+
+class _Constant:
+    """A fixed valve command (test helper)."""
+
+    name, privileged = "constant", False
+
+    def __init__(self, command: np.ndarray):
+        self.command = command
+
+    def reset(self, num_envs, seed=None):
+        pass
+
+    def act(self, obs, info):
+        return self.command
+
+    def episode_done(self, done):
+        pass
