@@ -31,7 +31,8 @@ from envs.preview_suspension import decode_observation
 
 class _DampingController:
     """Env-facing base: decodes the observation, tracks new LiDAR scans, returns the valve
-    command for the damping `damping(signals, new_scan)` decides."""
+    command for the damping `damping(signals, new_scan)` decides. Stateful helpers listed in
+    `parts` (each with reset(num_envs) and clear(rows)) are reset with the controller."""
 
     name = ""
     privileged = False
@@ -42,14 +43,19 @@ class _DampingController:
         self.dt = env.dt
         self.time = np.zeros(0)
         self.last_age = np.zeros(0)
+        self.parts: list[Any] = []
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
         self.time = np.zeros(num_envs)
         self.last_age = np.full(num_envs, np.inf)
+        for part in self.parts:
+            part.reset(num_envs)
 
     def episode_done(self, done: np.ndarray) -> None:
         self.time[done] = 0.0
         self.last_age[done] = np.inf
+        for part in self.parts:
+            part.clear(done)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         signals = decode_observation(obs, self.tractor)
@@ -132,14 +138,7 @@ class Roughness(_DampingController):
     def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0):
         super().__init__(env)
         self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
-
-    def reset(self, num_envs: int, seed: int | None = None) -> None:
-        super().reset(num_envs, seed)
-        self.schedule.reset(num_envs)
-
-    def episode_done(self, done: np.ndarray) -> None:
-        super().episode_done(done)
-        self.schedule.clear(done)
+        self.parts.append(self.schedule)
 
     def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
         self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
@@ -210,16 +209,9 @@ class BumpPreview(_DampingController):
         super().__init__(env)
         self.soft_damping = env.vehicle.valve.damping_min if soft_damping is None else soft_damping
         self.timer = BumpTimer(detector, half_length, lead, hold)
+        self.parts.append(self.timer)
         self.base = env.vehicle.params.passive_damping
         self.soft_speed = soft_above_hz * bump_length
-
-    def reset(self, num_envs: int, seed: int | None = None) -> None:
-        super().reset(num_envs, seed)
-        self.timer.reset(num_envs)
-
-    def episode_done(self, done: np.ndarray) -> None:
-        super().episode_done(done)
-        self.timer.clear(done)
 
     def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
         return np.full(signals["speed"].shape, self.base)
@@ -240,18 +232,29 @@ class PreviewSemiActive(BumpPreview):
     def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0, **bump: Any):
         super().__init__(env, **bump)
         self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
-
-    def reset(self, num_envs: int, seed: int | None = None) -> None:
-        super().reset(num_envs, seed)
-        self.schedule.reset(num_envs)
-
-    def episode_done(self, done: np.ndarray) -> None:
-        super().episode_done(done)
-        self.schedule.clear(done)
+        self.parts.append(self.schedule)
 
     def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
         self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
         return self.schedule.damping()
+
+
+class LeakyIntegrator:
+    """Batched leaky integral of a signal (a velocity from an accelerometer): x ← e^(−dt/T)(x + u dt)."""
+
+    def __init__(self, dt: float, time_constant: float):
+        self.dt, self.leak = dt, np.exp(-dt / time_constant)
+        self.value = np.zeros(0)
+
+    def reset(self, num_envs: int) -> None:
+        self.value = np.zeros(num_envs)
+
+    def clear(self, rows: np.ndarray) -> None:
+        self.value[rows] = 0.0
+
+    def update(self, signal: np.ndarray) -> np.ndarray:
+        self.value = self.leak * (self.value + signal * self.dt)
+        return self.value
 
 
 class Skyhook(_DampingController):
@@ -262,21 +265,13 @@ class Skyhook(_DampingController):
     def __init__(self, env: Any, sky_damping: float = 2.0e4, integrator_time: float = 2.0):
         super().__init__(env)
         self.sky_damping = sky_damping
-        self.leak = np.exp(-env.dt / integrator_time)
-        self.body_velocity = np.zeros(0)
-
-    def reset(self, num_envs: int, seed: int | None = None) -> None:
-        super().reset(num_envs, seed)
-        self.body_velocity = np.zeros(num_envs)
-
-    def episode_done(self, done: np.ndarray) -> None:
-        super().episode_done(done)
-        self.body_velocity[done] = 0.0
+        self.body_velocity = LeakyIntegrator(env.dt, integrator_time)
+        self.parts.append(self.body_velocity)
 
     def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
-        self.body_velocity = self.leak * (self.body_velocity + signals["body_accel"] * self.dt)
+        velocity = self.body_velocity.update(signals["body_accel"])
         rate = signals["deflection_rate"]
-        wanted = -self.sky_damping * self.body_velocity  # body force the skyhook asks for
+        wanted = -self.sky_damping * velocity  # body force the skyhook asks for
         feasible = wanted * rate > 0
         damping = np.where(feasible, wanted / np.where(feasible, rate, 1.0), 0.0)
         return np.clip(damping, self.valve.damping_min, self.valve.damping_max)

@@ -6,7 +6,8 @@ Prints one table measured in one run, with the ratios the targets refer to (issu
 Traction-v0): native N = 4096 ≥ 1,000,000 env-steps/s and ≥ 50× SyncVectorEnv per env-step;
 single env ≥ 10,000 steps/s. For MinimumTime-v0 and TireWorkload-v0 the largest batch is
 N = 1024 and the table adds the cost of generating an episode at reset (MinimumTime: the
-estimation run and oracle, batched over a pool; TireWorkload: the numerical optimum search).
+estimation run and oracle, batched over a pool; TireWorkload: the numerical optimum search;
+PreviewSuspension: the road). StickSlip-v0 and PreviewSuspension-v0 also use N ≤ 1024.
 Timings are wall-clock on whatever machine runs this; compare ratios.
 """
 
@@ -27,11 +28,18 @@ import envs  # noqa: E402,F401
 
 ENV_ID = "chassis/Traction-v0"
 #: Native batch sizes measured per env (MinimumTime's first reset generates N × pool episodes).
-SIZES = {"chassis/Traction-v0": (1, 64, 1024, 4096), "chassis/MinimumTime-v0": (1, 64, 1024), "chassis/TireWorkload-v0": (1, 64, 1024)}
+SIZES = {
+    "chassis/Traction-v0": (1, 64, 1024, 4096),
+    "chassis/MinimumTime-v0": (1, 64, 1024),
+    "chassis/TireWorkload-v0": (1, 64, 1024),
+    "chassis/StickSlip-v0": (1, 64, 1024),
+    "chassis/PreviewSuspension-v0": (1, 64, 1024),
+}
 #: What a reset generates per episode, for the envs whose episodes cost more than a draw.
 GENERATION = {
     "chassis/MinimumTime-v0": "estimation run + oracle, N=64 pool",
     "chassis/TireWorkload-v0": "oracle search (optimal slip pair), N=64",
+    "chassis/PreviewSuspension-v0": "road profile (inverse FFT) and bumps, N=64",
 }
 
 

@@ -176,3 +176,16 @@ def test_stick_slip_trains_and_scores_on_a_tiny_budget(tmp_path):
     board = (logs / "ppo" / "chassis_StickSlip-v0_1" / "scoreboard" / "scoreboard.md").read_text()
     for name in ("adaptive", "adaptive_no_pe", "pid", "ppo", "estimate_mass"):
         assert name in board
+
+
+def test_preview_suspension_trains_and_scores_on_a_tiny_budget(tmp_path):
+    """The fifth env through the same CLI: SAC on short bumpy field runs."""
+    logs = tmp_path / "logs"
+    code = train.main(
+        ["--algo", "sac", "--env", "chassis/PreviewSuspension-v0", "-n", "512", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "2", "-f", str(logs),
+         "--env-kwargs", "scenario:'field'", "duration:2.0"]
+    )
+    assert code == 0
+    board = (logs / "sac" / "chassis_PreviewSuspension-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    for name in ("passive", "roughness", "bump_preview", "preview_semi_active", "skyhook", "sac", "improvement_body_accel_pct", "roughness_index"):
+        assert name in board
