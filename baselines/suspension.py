@@ -25,7 +25,8 @@ from typing import Any
 import numpy as np
 
 from envs.core.halfcar import command_for_damping
-from envs.core.road_sensing import BumpDetector, accumulate_roughness, scan_roughness
+from envs.core.filters import LeakyIntegrator
+from envs.core.road_sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 from envs.preview_suspension import decode_observation
 
 
@@ -96,33 +97,23 @@ class RoughnessSchedule:
     def __init__(self, distances: np.ndarray, levels: tuple[float, ...], damping: tuple[float, ...], length: float, noise_std: float):
         if len(levels) != len(damping) or any(b <= a for a, b in zip(levels, levels[1:])):
             raise ValueError(f"roughness schedule is invalid: levels {levels} must increase and match damping {damping}")
-        self.distances = distances
-        # The LiDAR's noise adds σ²(P − 2)/P to a line fit's mean squared residual (two
-        # fitted parameters): removed, so the index measures the road, not the sensor.
-        self.noise_sq = noise_std**2 * (distances.size - 2) / distances.size
-        self.levels, self.damping_levels, self.length = np.asarray(levels), np.asarray(damping), length
-        self.index_sq = np.zeros(0)
+        self.roughness = RoughnessIndex(distances, length, noise_std)
+        self.levels, self.damping_levels = np.asarray(levels), np.asarray(damping)
 
     def reset(self, num_envs: int) -> None:
-        self.index_sq = np.full(num_envs, np.nan)
+        self.roughness.reset(num_envs)
 
     def clear(self, rows: np.ndarray) -> None:
-        self.index_sq[rows] = np.nan
+        self.roughness.clear(rows)
 
     def update(self, scan: np.ndarray, speed: np.ndarray, new_scan: np.ndarray, scan_period: float) -> None:
         rows = np.flatnonzero(new_scan)
-        if rows.size == 0:
-            return
-        # Unclipped: one scan's debiased value may be negative, their accumulation is not.
-        scan_sq = scan_roughness(self.distances, scan[rows]) ** 2 - self.noise_sq
-        previous = self.index_sq[rows]
-        updated = accumulate_roughness(previous, scan_sq, speed[rows] * scan_period, self.length)
-        self.index_sq[rows] = np.where(np.isnan(previous), scan_sq, updated)
+        if rows.size:
+            self.roughness.update(rows, scan[rows], speed[rows] * scan_period)
 
     @property
     def index(self) -> np.ndarray:
-        """Roughness index R [m] (NaN before the first scan)."""
-        return np.sqrt(np.maximum(self.index_sq, 0.0))
+        return self.roughness.index
 
     def damping(self) -> np.ndarray:
         index = np.nan_to_num(self.index, nan=self.levels[0])
@@ -135,7 +126,7 @@ class Roughness(_DampingController):
 
     name = "roughness"
 
-    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0):
+    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = ROUGHNESS_LENGTH):
         super().__init__(env)
         self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
         self.parts.append(self.schedule)
@@ -229,7 +220,7 @@ class PreviewSemiActive(BumpPreview):
 
     name = "preview_semi_active"
 
-    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = 5.0, **bump: Any):
+    def __init__(self, env: Any, levels: tuple[float, ...] = ROUGHNESS_LEVELS, damping: tuple[float, ...] = ROUGHNESS_DAMPING, length: float = ROUGHNESS_LENGTH, **bump: Any):
         super().__init__(env, **bump)
         self.schedule = RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
         self.parts.append(self.schedule)
@@ -237,24 +228,6 @@ class PreviewSemiActive(BumpPreview):
     def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
         self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
         return self.schedule.damping()
-
-
-class LeakyIntegrator:
-    """Batched leaky integral of a signal (a velocity from an accelerometer): x ← e^(−dt/T)(x + u dt)."""
-
-    def __init__(self, dt: float, time_constant: float):
-        self.dt, self.leak = dt, np.exp(-dt / time_constant)
-        self.value = np.zeros(0)
-
-    def reset(self, num_envs: int) -> None:
-        self.value = np.zeros(num_envs)
-
-    def clear(self, rows: np.ndarray) -> None:
-        self.value[rows] = 0.0
-
-    def update(self, signal: np.ndarray) -> np.ndarray:
-        self.value = self.leak * (self.value + signal * self.dt)
-        return self.value
 
 
 class Skyhook(_DampingController):

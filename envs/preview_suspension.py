@@ -29,6 +29,8 @@ from envs.core.halfcar import (
     valve_response,
 )
 from envs.core.presets import TRACTOR_PROTO
+from envs.core.road_sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
+from envs.core.filters import LeakyIntegrator
 from envs.core.road_profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
 
 #: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
@@ -56,6 +58,10 @@ BUMP_SPACING = 10.0
 ACCEL_SCALE, PITCH_RATE_SCALE, DEFLECTION_RATE_SCALE, AXLE_ACCEL_SCALE = 2.0, 0.5, 0.5, 20.0
 SPEED_SCALE, PREVIEW_SCALE = 40.0 / 3.6, 0.1
 N_STATE_OBS = 8
+#: Sensing features (`sensing_features=True`): scales of the roughness index [m], the time
+#: to the next detected bump crest [s] (and its value when none is ahead) and the body
+#: velocity [m/s] from a leaky integral (time constant [s]) of the body accelerometer.
+ROUGHNESS_SCALE, BUMP_TIME_SCALE, BODY_VELOCITY_SCALE, VELOCITY_LEAK_TIME = 0.005, 2.0, 0.2, 2.0
 METRIC_NAMES = (
     "rms_body_accel",
     "rms_tire_force_dyn",
@@ -88,6 +94,7 @@ def default_config() -> dict[str, Any]:
         "lidar_noise": 0.003,
         "lidar_frequency": 15.0,
         "accel_noise_std": 0.0,
+        "sensing_features": False,
         "spring_model": "gas",
         "tractor_params": None,
         "valve_time_constant": valve.time_constant,
@@ -140,6 +147,7 @@ VALIDATORS = {
     "lidar_noise": number(0.0, 0.05),
     "lidar_frequency": number(1.0, 50.0),
     "accel_noise_std": number(0.0, 5.0),
+    "sensing_features": choice((False, True)),
     "spring_model": choice(("gas", "linear")),
     "tractor_params": _tractor_params,
     "valve_time_constant": number(1e-3, 1.0),
@@ -248,9 +256,17 @@ class PreviewSuspensionTask:
         self.in_stop = np.zeros((n, 2), dtype=bool)
         self.max_power = np.zeros(n)
         self.dt_column = np.full(n, self.dt)
-        obs_dim = N_STATE_OBS + config["preview_points"]
-        self.obs = np.zeros((n, obs_dim), dtype=np.float32)
-        self.obs_high = np.concatenate([[5.0, 5.0, 2.0, 5.0, 5.0, 1.0, 1.0, 1.0], np.full(config["preview_points"], 5.0)]).astype(np.float32)
+        self.features = config["sensing_features"]
+        if self.features:
+            self.roughness = RoughnessIndex(self.distances, ROUGHNESS_LENGTH, config["lidar_noise"])
+            self.roughness.reset(n)
+            self.detector = BumpDetector()
+            self.crest_time = np.full(n, np.nan)
+            self.body_velocity = LeakyIntegrator(self.dt, VELOCITY_LEAK_TIME)
+            self.body_velocity.reset(n)
+        feature_high = [5.0, 1.0, 1.0, 5.0] if self.features else []
+        self.obs_high = np.concatenate([[5.0, 5.0, 2.0, 5.0, 5.0, 1.0, 1.0, 1.0], np.full(config["preview_points"], 5.0), feature_high]).astype(np.float32)
+        self.obs = np.zeros((n, self.obs_high.size), dtype=np.float32)
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.single_observation_space = box(self.obs_high)
         self.primary_metric = ("improvement_body_accel_pct", 1.0)
@@ -293,8 +309,12 @@ class PreviewSuspensionTask:
                 array[index] = 0.0
         self.in_stop[index] = False
         self.max_power[index] = -np.inf
+        if self.features:
+            self.roughness.clear(index)
+            self.body_velocity.clear(index)
+            self.crest_time[index] = np.nan
         self._take_scans(index)
-        self._observe(index)
+        self._observe(index, integrate=False)
 
     def _draw_bumps(self, index: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Bump centres, heights, lengths (n, MAX_BUMPS): up to `bumps` of them, one per
@@ -343,7 +363,7 @@ class PreviewSuspensionTask:
         self.prev_action = action
         parts = self._accumulate(damping)
         self._take_scans(np.flatnonzero(self._latest_tick() >= self.scan_index))
-        self._observe(slice(None))
+        self._observe(slice(None), integrate=True)
         reward = sum(parts.values())
         truncated = self.steps >= self.max_steps
         return self.obs, reward, np.zeros_like(truncated), truncated, parts
@@ -392,10 +412,14 @@ class PreviewSuspensionTask:
             self.streams[index], z = rng.normal(self.streams[index], self.scan.shape[1])
             scan = scan + self.config["lidar_noise"] * z
         self.scan[index] = scan
+        previous = self.scan_index[index] - 1
         self.scan_index[index] = tick + 1
+        if self.features:
+            self._sense_scans(index, tick, previous)
 
-    def _observe(self, index: Any) -> None:
-        """Sensors → scaled observation for rows `index` (state of the controlled tractor)."""
+    def _observe(self, index: Any, integrate: bool) -> None:
+        """Sensors → scaled observation for rows `index` (state of the controlled tractor);
+        `integrate`: a control step has passed (the features' integrator advances)."""
         last = self.last
         accel = last["body_accel"][index, 0]
         if self.config["accel_noise_std"] > 0:
@@ -407,6 +431,8 @@ class PreviewSuspensionTask:
             axle_accel = last["axle_accel"][index, 0]
         scan_time = (self.scan_index[index] - 1) * self.scan_period
         obs = self.obs
+        if self.features:
+            self._observe_features(index, accel, integrate)
         obs[index, 0] = accel / ACCEL_SCALE
         obs[index, 1] = self.state.pitch_rate[index, 0] / PITCH_RATE_SCALE
         obs[index, 2] = last["compression"][index, 0] / self.tractor.travel
@@ -415,9 +441,31 @@ class PreviewSuspensionTask:
         obs[index, 5] = self.speed[index] / SPEED_SCALE
         obs[index, 6] = self.prev_action[index, 0]
         obs[index, 7] = (self.steps[index] * self.dt - scan_time) / self.scan_period
-        obs[index, N_STATE_OBS:] = self.scan[index] / PREVIEW_SCALE
+        obs[index, N_STATE_OBS : N_STATE_OBS + self.scan.shape[1]] = self.scan[index] / PREVIEW_SCALE
         np.minimum(obs, self.obs_high, out=obs)
         np.maximum(obs, -self.obs_high, out=obs)
+
+    def _observe_features(self, index: Any, accel: np.ndarray, integrate: bool) -> None:
+        """The optional sensing features (`sensing_features=True`): roughness index, bump
+        flag and time to the detected crest, and the body velocity from the accelerometer."""
+        now = self.steps[index] * self.dt
+        rows = np.arange(self.num_envs)[index]
+        velocity = self.body_velocity.update(accel, rows) if integrate else self.body_velocity.value[rows]
+        to_crest = self.crest_time[index] - now
+        ahead = to_crest > 0  # NaN (no bump seen) compares False
+        first = N_STATE_OBS + self.scan.shape[1]
+        self.obs[index, first] = np.nan_to_num(self.roughness.index[index], nan=0.0) / ROUGHNESS_SCALE
+        self.obs[index, first + 1] = ahead
+        self.obs[index, first + 2] = np.where(ahead, np.minimum(to_crest, BUMP_TIME_SCALE), BUMP_TIME_SCALE) / BUMP_TIME_SCALE
+        self.obs[index, first + 3] = velocity / BODY_VELOCITY_SCALE
+
+    def _sense_scans(self, index: np.ndarray, ticks: np.ndarray, previous: np.ndarray) -> None:
+        """Roughness index and bump detection on the new scans of rows `index` (features)."""
+        travel = self.speed[index] * self.scan_period * (ticks - previous)
+        self.roughness.update(index, self.scan[index], travel)
+        seen, crest = self.detector.detect(self.distances, self.scan[index])
+        crest_time = ticks * self.scan_period + crest / self.speed[index]
+        self.crest_time[index] = np.where(seen, crest_time, self.crest_time[index])
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period and the scan's age in seconds."""
@@ -516,7 +564,7 @@ class PreviewSuspensionEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (8 + preview_points,), float32)`, clipped to the bounds:
+    `Box(-high, high, (8 + preview_points [+ 4],), float32)`, clipped to the bounds:
 
     | Index | Observation | Unit | Scaling | Bound |
     |---|---|---|---|---|
@@ -529,11 +577,17 @@ class PreviewSuspensionEnv(TaskEnv):
     | 6 | previous (clipped) action | – | 1 | ±1 |
     | 7 | age of the latest LiDAR scan | s | / scan period (1/15 s) | ±1 |
     | 8… | latest scan: road heights at `preview_points` distances over `preview_window` ahead of the front axle, relative to the road under it, with noise | m | / 0.1 | ±5 |
+    | +0 | with `sensing_features=True`: roughness index of the scans (`envs.core.road_sensing.RoughnessIndex`, 5 m forgetting length) | m | / 0.005 | 0…5 |
+    | +1 | bump flag: a bump crest detected (`BumpDetector`) and still ahead | – | 0 or 1 | 0…1 |
+    | +2 | time until that crest reaches the front axle, t = d/V (1 when none) | s | / 2, capped at 1 | 0…1 |
+    | +3 | body vertical velocity above the front axle: leaky (2 s) integral of the accelerometer | m/s | / 0.2 | ±5 |
 
     Accelerations are the last physics substep's; the scan is refreshed at
     `lidar_frequency` (15 Hz) and held in between. `envs.preview_suspension.decode_observation`
     returns the physical signals. The roughness index and the bump detector
-    (`envs.core.road_sensing`) are computed by the baselines from the same scans.
+    (`envs.core.road_sensing`) are computed by the baselines from the same scans; the
+    optional sensing features give an agent the same processed signals (rows "+k" above,
+    appended after the scan; the baselines do not read them).
 
     ## Rewards
 
@@ -576,6 +630,7 @@ class PreviewSuspensionEnv(TaskEnv):
     | `lidar_noise` | 0.003 | height noise std of each sample [m] |
     | `lidar_frequency` | 15.0 | scan rate [Hz] (SICK TiM551) |
     | `accel_noise_std` | 0.0 | accelerometer noise std [m/s²] |
+    | `sensing_features` | False | append the 4 sensing features (roughness index, bump flag, time to bump, body velocity) |
     | `spring_model` | `"gas"` | `"gas"` (polytropic cylinders) or `"linear"` (k_f = 3.0e5 N/m) |
     | `tractor_params` | None | dict of `TractorParams` field overrides (masses, geometry, tire, gas spring, end stops, passive damping) |
     | `valve_time_constant`, `valve_hysteresis`, `valve_threshold` | 0.03 s, 0.035 A, 0.575 A | valve lag, hysteresis, threshold current |

@@ -18,7 +18,7 @@ ENV_ID = "chassis/PreviewSuspension-v0"
 TABLE10_PASSIVE = {"pave": 0.03415, "bush": 0.04606, "offroad": 0.12386, "grass": 0.19148, "pebble": 0.32429}
 
 
-@pytest.mark.parametrize("kwargs", [{}, {"scenario": "field", "accel_noise_std": 0.05, "spring_model": "linear"}])
+@pytest.mark.parametrize("kwargs", [{}, {"scenario": "field", "accel_noise_std": 0.05, "spring_model": "linear", "sensing_features": True}])
 def test_env_checkers(kwargs):
     assert_passes_env_checkers(ENV_ID, PreviewSuspensionEnv, kwargs)
 
@@ -94,6 +94,35 @@ def test_observation_decodes_to_the_physical_signals():
     np.testing.assert_allclose(signals["scan"][0], preview_scan(task.heights, ROAD_DX, x_scan, task.distances)[0], atol=1e-6)
 
 
+def test_sensing_features_announce_each_bump_and_integrate_the_accelerometer():
+    """With sensing_features the bump flag rises before every bump and the time to its crest
+    counts down to the crest's passage under the front axle; the velocity feature is the
+    leaky integral of the observed accelerometer (what the skyhook baseline computes)."""
+    from envs.core.filters import LeakyIntegrator
+    from envs.preview_suspension import ACCEL_SCALE, BODY_VELOCITY_SCALE, BUMP_TIME_SCALE, N_STATE_OBS, VELOCITY_LEAK_TIME
+
+    env = PreviewSuspensionEnv(scenario="bumps", speed_kmh=10.0, duration=20.0, sensing_features=True)
+    obs, _ = env.reset(seed=4)
+    task = env.unwrapped.task
+    first = N_STATE_OBS + task.scan.shape[1]
+    crests = 0.5 * (task.bump_start[0] + task.bump_end[0])
+    crests = crests[np.isfinite(crests)]
+    integrator = LeakyIntegrator(task.dt, VELOCITY_LEAK_TIME)
+    integrator.reset(1)
+    flagged_before = np.zeros(crests.size, dtype=bool)
+    for _ in range(task.max_steps - 1):
+        obs, *_ = env.step(np.array([0.0]))
+        velocity = integrator.update(np.array([obs[0] * ACCEL_SCALE]))[0]
+        assert obs[first + 3] * BODY_VELOCITY_SCALE == pytest.approx(velocity, rel=1e-5, abs=1e-6)
+        x = task.front_position()[0]
+        if obs[first + 1] == 1.0:
+            arrival = x + task.speed[0] * obs[first + 2] * BUMP_TIME_SCALE
+            nearest = np.argmin(np.abs(crests - arrival))
+            assert abs(crests[nearest] - arrival) < 0.3  # the countdown points at a real crest
+            flagged_before[nearest] |= crests[nearest] > x
+    assert crests.size >= 2 and flagged_before.all()
+
+
 def test_firm_damping_reduces_deflection_and_soft_damping_hurts_comfort():
     firm, soft = [], []
     for damping, out in ((3e4, firm), (5e3, soft)):
@@ -107,7 +136,7 @@ def test_firm_damping_reduces_deflection_and_soft_damping_hurts_comfort():
 
 
 def test_vector_sub_env_equals_single_env_step_by_step():
-    kwargs = dict(scenario="field", duration=1.0, speed_kmh=(3.0, 40.0), accel_noise_std=0.02)
+    kwargs = dict(scenario="field", duration=1.0, speed_kmh=(3.0, 40.0), accel_noise_std=0.02, sensing_features=True)
     n, seed = 3, 5
     vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [PreviewSuspensionEnv(**kwargs) for _ in range(n)]

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: Forgetting length of the roughness index [m] [assumed: the thesis' accumulation length is not given].
+ROUGHNESS_LENGTH = 5.0
 #: Fixed RANSAC hypotheses (pairs of sample indices) per scan length: deterministic, so the
 #: same scan always gives the same line.
 _PAIRS: dict[int, np.ndarray] = {}
@@ -79,6 +81,37 @@ def accumulate_roughness(index_sq: np.ndarray, scan_sq: np.ndarray, travel: np.n
     """Roughness index update along travel: the new R² from R² (R,), the new scan's mean
     squared residual (R,) and the distance travelled since the last scan (R,) [m]."""
     return index_sq + (scan_sq - index_sq) * (1.0 - np.exp(-travel / length))
+
+
+class RoughnessIndex:
+    """Batched roughness index of a stream of scans (rows are environments).
+
+    The LiDAR's noise adds σ²(P − 2)/P to a line fit's mean squared residual (two fitted
+    parameters): it is removed, so the index measures the road, not the sensor. A single
+    scan's debiased value may be negative; their accumulation is clipped only when read."""
+
+    def __init__(self, distances: np.ndarray, length: float, noise_std: float):
+        self.distances, self.length = distances, length
+        self.noise_sq = noise_std**2 * (distances.size - 2) / distances.size
+        self.index_sq = np.zeros(0)
+
+    def reset(self, num_envs: int) -> None:
+        self.index_sq = np.full(num_envs, np.nan)
+
+    def clear(self, rows: np.ndarray) -> None:
+        self.index_sq[rows] = np.nan
+
+    def update(self, rows: np.ndarray, scans: np.ndarray, travel: np.ndarray) -> None:
+        """New scans (len(rows), P) of rows `rows`, `travel` [m] since their previous scans."""
+        scan_sq = scan_roughness(self.distances, scans) ** 2 - self.noise_sq
+        previous = self.index_sq[rows]
+        updated = accumulate_roughness(previous, scan_sq, travel, self.length)
+        self.index_sq[rows] = np.where(np.isnan(previous), scan_sq, updated)
+
+    @property
+    def index(self) -> np.ndarray:
+        """Roughness index R [m] (NaN before the first scan)."""
+        return np.sqrt(np.maximum(self.index_sq, 0.0))
 
 
 def moving_average(values: np.ndarray, width: int) -> np.ndarray:
