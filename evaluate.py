@@ -43,9 +43,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def controller_factories(env_id: str, names: str, agents: list[str], device: str) -> list[ControllerSpec]:
     """Resolve --controllers and --agent into scoreboard entries; CliError on anything unknown or missing."""
-    from agents.residual import ResidualController, residual_of_run
+    from agents.residual import ResidualController, residual_of_run, run_config
     from agents.sb3 import load_agent
     from baselines import make_baseline
+    from envs import observation_keywords
 
     available = baseline_names(env_id)
     if names == "all":
@@ -70,11 +71,13 @@ def controller_factories(env_id: str, names: str, agents: list[str], device: str
                 residual.check(env_id)
         except (FileNotFoundError, ValueError) as err:
             raise CliError(f"agent {label!r}: {err}") from None
+        trained_with = run_config(path).get("env_kwargs") or {}
+        overrides = {key: trained_with[key] for key in observation_keywords(env_id) if key in trained_with}
         if residual is None:
-            factories.append(ControllerSpec(label, lambda venv, a=agent: a))
+            factories.append(ControllerSpec(label, lambda venv, a=agent: a, overrides))
         else:  # a residual agent scores together with the baseline it corrects
             factories.append(
-                ControllerSpec(label, lambda venv, a=agent, r=residual, n=label: ResidualController(n, a, make_baseline(env_id, r.baseline, venv), r.scale))
+                ControllerSpec(label, lambda venv, a=agent, r=residual, n=label: ResidualController(n, a, make_baseline(env_id, r.baseline, venv), r.scale), overrides)
             )
     names_seen = [spec.name for spec in factories]
     if len(set(names_seen)) != len(names_seen):

@@ -125,9 +125,9 @@ class ResidualController:
         return combine(base, correction, self.scale)
 
 
-def residual_of_run(path: str | Any) -> ResidualSpec | None:
-    """The residual spec train.py recorded in a run's config.yml (the run folder, or the folder
-    of a model file); None for a plain agent or a model without a run folder."""
+def run_config(path: str | Any) -> dict[str, Any]:
+    """The config.yml train.py wrote in a run folder (given the folder or a model file in
+    it); empty for a model without a run folder."""
     from pathlib import Path
 
     import yaml
@@ -136,7 +136,13 @@ def residual_of_run(path: str | Any) -> ResidualSpec | None:
     folder = folder if folder.is_dir() else folder.parent
     config = folder / "config.yml"
     if not config.is_file():
-        return None
+        return {}
     run = yaml.safe_load(config.read_text())
-    residual = run.get("residual") if isinstance(run, dict) else None
+    return run if isinstance(run, dict) else {}
+
+
+def residual_of_run(path: str | Any) -> ResidualSpec | None:
+    """The residual spec recorded in a run's config.yml; None for a plain agent or a model
+    without a run folder."""
+    residual = run_config(path).get("residual")
     return ResidualSpec(residual["baseline"], float(residual["scale"])) if residual else None

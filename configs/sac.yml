@@ -85,10 +85,13 @@ chassis/StickSlip-v0:
 
 chassis/PreviewSuspension-v0:
   # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps).
+  # Rewards are squared accelerations of order 1e-2 per step: normalised, or the entropy
+  # bonus drowns the differences between valve commands (a first run without it ended 9.6 %
+  # worse than the passive damper; docs/results.md).
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
   buffer_size: 1000000
   learning_starts: 10000
   batch_size: 256

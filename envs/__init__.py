@@ -4,6 +4,8 @@ Registration is idempotent, so the package can be imported in spawned subprocess
 `gym.make("envs:chassis/Traction-v0")` works.
 """
 
+import importlib
+
 from gymnasium.envs.registration import register, registry
 
 ENVIRONMENTS = {
@@ -17,3 +19,12 @@ ENVIRONMENTS = {
 for _env_id, (_entry, _vector_entry) in ENVIRONMENTS.items():
     if _env_id not in registry:
         register(id=_env_id, entry_point=_entry, vector_entry_point=_vector_entry, disable_env_checker=False)
+
+
+def observation_keywords(env_id: str) -> tuple[str, ...]:
+    """Keywords of `env_id` that shape its observation (an env module's OBSERVATION_KEYWORDS):
+    an agent is scored on an env built with the values it was trained with."""
+    if env_id not in ENVIRONMENTS:
+        return ()
+    module = importlib.import_module(ENVIRONMENTS[env_id][0].split(":")[0])
+    return tuple(getattr(module, "OBSERVATION_KEYWORDS", ()))

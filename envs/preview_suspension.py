@@ -75,6 +75,8 @@ METRIC_NAMES = (
     "passive_rms_tire_force_dyn",
     "max_damper_power",
 )
+#: Keywords that shape the observation: an agent is scored with the values it trained with.
+OBSERVATION_KEYWORDS = ("sensing_features", "preview_points", "preview_window")
 TRACTOR_FIELDS = tuple(f.name for f in fields(TractorParams) if f.name != "spring_model")
 
 
@@ -524,7 +526,7 @@ def decode_observation(obs: np.ndarray, tractor: SuspensionTractor) -> dict[str,
         "speed": obs[:, 5] * SPEED_SCALE,
         "previous_action": obs[:, 6],
         "scan_age": obs[:, 7] * tractor.scan_period,
-        "scan": obs[:, N_STATE_OBS:] * PREVIEW_SCALE,
+        "scan": obs[:, N_STATE_OBS : N_STATE_OBS + tractor.preview_distances.size] * PREVIEW_SCALE,
     }
 
 

@@ -179,13 +179,22 @@ def test_stick_slip_trains_and_scores_on_a_tiny_budget(tmp_path):
 
 
 def test_preview_suspension_trains_and_scores_on_a_tiny_budget(tmp_path):
-    """The fifth env through the same CLI: SAC on short bumpy field runs."""
+    """The fifth env through the same CLI: SAC on short bumpy field runs with the sensing
+    features; evaluate.py then scores it on an env with the features (the observation it
+    was trained on) beside the baselines on the plain env, on the same episodes."""
     logs = tmp_path / "logs"
     code = train.main(
         ["--algo", "sac", "--env", "chassis/PreviewSuspension-v0", "-n", "512", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "2", "-f", str(logs),
-         "--env-kwargs", "scenario:'field'", "duration:2.0"]
+         "--env-kwargs", "scenario:'field'", "duration:2.0", "sensing_features:True"]
     )
     assert code == 0
-    board = (logs / "sac" / "chassis_PreviewSuspension-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    run = logs / "sac" / "chassis_PreviewSuspension-v0_1"
+    board = (run / "scoreboard" / "scoreboard.md").read_text()
     for name in ("passive", "roughness", "bump_preview", "preview_semi_active", "skyhook", "sac", "improvement_body_accel_pct", "roughness_index"):
         assert name in board
+    out = tmp_path / "eval"
+    args = ["--env", "chassis/PreviewSuspension-v0", "--controllers", "passive", "--agent", f"sac={run}", "--episodes", "2", "--out", str(out), "--no-plots",
+            "--env-kwargs", "duration:2.0"]
+    assert evaluate.main(args) == 0
+    scoreboard = (out / "scoreboard.md").read_text()
+    assert "sac [sensing_features=True]" in scoreboard

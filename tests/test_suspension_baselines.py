@@ -73,6 +73,14 @@ def test_baselines_handle_autoreset_batches():
     np.testing.assert_array_equal(first["rms_body_accel"], second["rms_body_accel"])
 
 
+def test_baselines_ignore_the_sensing_features():
+    """The features are appended after the scan: a baseline scores the same with them on
+    (the LiDAR noise draws are the same), so one scoreboard can hold feature agents too."""
+    plain = score("preview_semi_active", episodes=2, scenario="bumps", speed_kmh=20.0)
+    featured = score("preview_semi_active", episodes=2, scenario="bumps", speed_kmh=20.0, sensing_features=True)
+    np.testing.assert_array_equal(plain["rms_body_accel"], featured["rms_body_accel"])
+
+
 def test_invalid_roughness_schedule_is_rejected():
     from baselines.suspension import Roughness
 
