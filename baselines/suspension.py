@@ -86,7 +86,7 @@ class Passive(_DampingController):
 
 #: Roughness schedule: roughness index levels [m] → damping [N s/m], interpolated linearly
 #: and held beyond the ends [assumed: the thesis' table is not given; tuned with
-#: tools/tune_roughness.py, docs/calibration.md].
+#: tools/tune_damping.py, docs/calibration.md].
 ROUGHNESS_LEVELS = (0.001, 0.003, 0.006)
 ROUGHNESS_DAMPING = (2.4e4, 2.1e4, 1.8e4)
 
