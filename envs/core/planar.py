@@ -1,0 +1,196 @@
+"""Planar four-wheel vehicle with in-wheel motors and combined-slip tires (DESIGN §2.1–2.2,
+Fuse-thesis chapters 5–6: the FPEV2-Kanon's cornering experiments).
+
+State per row: position (x, y) and heading ψ in the world frame, body velocities v_x
+(forward) and v_y (left), yaw rate r, steering angle δ of the front wheels, and per wheel
+(FL, FR, RL, RR) the rim speed V_w = r_w ω and the motor torque.
+
+Per wheel i at (x_i, y_i) in the body frame (front x_i = l_f, rear −l_r; left y_i = +t/2):
+the contact-point velocity (v_x − r y_i, v_y + r x_i), turned into the wheel frame by the
+wheel's steering angle (δ at the front, 0 at the rear), gives the slip angle
+α_i = −atan2(v_lat, v_long) (α > 0: heading counter-clockwise from the velocity, f_y > 0;
+`envs.core.combined_slip`) and the slip ratio λ_i = (V_w − |V_i|)/max(V_w, |V_i|)
+(eq. 2-15). The tire library gives (f_x, f_y) per unit load; loads follow the quasi-static
+longitudinal and lateral load transfer of the previous substep's accelerations
+(N_f = m g l_r/L − m a_x h/L per axle; per side ±m a_y h w_axle/t, the lateral transfer
+shared between the axles in proportion to their static loads [assumed]).
+
+Body: m(v̇_x − r v_y) = ΣF_x − F_drag, m(v̇_y + r v_x) = ΣF_y, I_z ṙ = Σ(x_i F_y,i − y_i F_x,i).
+Wheels: (J/r_w²) V̇_w = T/r_w − F_x,wheel with the semi-implicit update of `envs.core.wheel`
+(shared with the straight-line car and the tire rig); motor torque with the same first-order
+lag. Steering (EPS): the command is an angle in ±δ_max, followed at most at a rate δ̇_max.
+Body velocities are updated semi-implicitly after the wheels; positions from the new
+velocities.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from envs.core.combined_slip import TireParams, tire_forces
+from envs.core.presets import VehicleParams
+from envs.core.tires import slip_ratio_and_slope
+from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
+
+G = 9.81
+#: Slip-ratio step of the numerical ∂f_x/∂λ in the implicit wheel update.
+SLOPE_STEP = 1e-6
+#: Speed floor [m/s] under which slip angles are not defined (the car is nearly stopped).
+SPEED_FLOOR = 0.1
+
+
+@dataclass(frozen=True)
+class SteeringParams:
+    """EPS actuator: steering angle range ±angle_max [rad] and rate limit [rad/s] [assumed rate]."""
+
+    angle_max: float = 0.35
+    rate_max: float = 1.0
+
+
+@dataclass
+class PlanarState:
+    """Mutable batch state: (N,) body arrays, (N, 4) wheel arrays (FL, FR, RL, RR), and the
+    previous substep's body-frame accelerations (for the load transfer)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    yaw_rate: np.ndarray
+    steer: np.ndarray
+    wheel_speed: np.ndarray
+    motor_torque: np.ndarray
+    ax: np.ndarray
+    ay: np.ndarray
+
+    @classmethod
+    def rolling(cls, num_envs: int, speed: np.ndarray | float) -> "PlanarState":
+        """Driving straight along x at `speed` [m/s] with free-rolling wheels."""
+        z = np.zeros(num_envs)
+        v = np.broadcast_to(np.asarray(speed, dtype=np.float64), (num_envs,)).copy()
+        return cls(z.copy(), z.copy(), z.copy(), v, z.copy(), z.copy(), z.copy(), np.repeat(v[:, None], 4, axis=1), np.zeros((num_envs, 4)), z.copy(), z.copy())
+
+
+@dataclass(frozen=True)
+class PlanarGeometry:
+    """Wheel positions in the body frame and per-wheel constants of a VehicleParams."""
+
+    wheel_x: np.ndarray
+    wheel_y: np.ndarray
+    wheel_mass: np.ndarray  # J/r² per wheel [kg]
+    torque_max: np.ndarray
+
+    @classmethod
+    def of(cls, vehicle: VehicleParams) -> "PlanarGeometry":
+        lf, lr = vehicle.l_front, vehicle.l_rear
+        tf, tr = vehicle.track_front / 2, vehicle.track_rear / 2
+        inertia = np.repeat(np.asarray(vehicle.wheel_inertia, dtype=np.float64), 2)
+        return cls(
+            np.array([lf, lf, -lr, -lr]),
+            np.array([tf, -tf, tr, -tr]),
+            inertia / vehicle.wheel_radius**2,
+            np.repeat(np.asarray(vehicle.motor_torque_max, dtype=np.float64), 2),
+        )
+
+
+def normal_loads(vehicle: VehicleParams, ax: np.ndarray, ay: np.ndarray) -> np.ndarray:
+    """Wheel loads (N, 4) [N] from the body-frame accelerations (quasi-static transfer)."""
+    m, h, length = vehicle.mass, vehicle.cg_height, vehicle.wheelbase
+    front = m * (G * vehicle.l_rear - ax * h) / length
+    rear = m * G - front
+    share_front = vehicle.l_rear / length
+    lateral_front = m * ay * h * share_front / vehicle.track_front
+    lateral_rear = m * ay * h * (1.0 - share_front) / vehicle.track_rear
+    # a_y > 0 (turning left) loads the right-hand wheels.
+    loads = np.stack([front / 2 - lateral_front, front / 2 + lateral_front, rear / 2 - lateral_rear, rear / 2 + lateral_rear], axis=1)
+    return np.maximum(loads, 0.0)
+
+
+def wheel_kinematics(state: PlanarState, geometry: PlanarGeometry) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(wheel-frame longitudinal speed, contact speed |V_i|, slip angle α_i, steer angle δ_i), each (N, 4)."""
+    u = state.vx[:, None] - state.yaw_rate[:, None] * geometry.wheel_y
+    v = state.vy[:, None] + state.yaw_rate[:, None] * geometry.wheel_x
+    steer = np.zeros_like(u)
+    steer[:, :2] = state.steer[:, None]
+    cos_d, sin_d = np.cos(steer), np.sin(steer)
+    longitudinal = cos_d * u + sin_d * v
+    lateral = -sin_d * u + cos_d * v
+    speed = np.hypot(longitudinal, lateral)
+    slip_angle = -np.arctan2(lateral, np.maximum(longitudinal, SPEED_FLOOR))
+    return longitudinal, speed, slip_angle, steer
+
+
+@dataclass(frozen=True)
+class PlanarRecord:
+    """Means over a step's substeps (N, 4) and end values, for sensors, rewards and metrics."""
+
+    fx: np.ndarray  # wheel-frame forces per unit load
+    fy: np.ndarray
+    load: np.ndarray
+    slip: np.ndarray
+    slip_angle: np.ndarray
+
+
+def planar_step(
+    model: str,
+    vehicle: VehicleParams,
+    geometry: PlanarGeometry,
+    steering: SteeringParams,
+    state: PlanarState,
+    tire: TireParams,
+    torque_command: np.ndarray,
+    steer_command: np.ndarray,
+    dt: float,
+    n_substeps: int,
+) -> PlanarRecord:
+    """Advance the batch by n_substeps of dt, in place. torque_command (N, 4) [N m] and
+    steer_command (N,) [rad] are held over the step; tire (N, 4) per-wheel parameters (the
+    track's μmax under each wheel)."""
+    lag, lag_mean = lag_factors(dt, vehicle.motor_time_constant)
+    target = np.clip(torque_command, -geometry.torque_max, geometry.torque_max)
+    steer_target = np.clip(steer_command, -steering.angle_max, steering.angle_max)
+    sums = [np.zeros_like(target) for _ in range(5)]
+    for _ in range(n_substeps):
+        load = normal_loads(vehicle, state.ax, state.ay)
+        _, speed, slip_angle, steer = wheel_kinematics(state, geometry)
+        slip, dslip = slip_ratio_and_slope(state.wheel_speed, np.maximum(speed, SPEED_FLOOR))
+        fx, fy = tire_forces(model, slip, slip_angle, tire)
+        ahead, _ = tire_forces(model, slip + SLOPE_STEP, slip_angle, tire)
+        behind, _ = tire_forces(model, slip - SLOPE_STEP, slip_angle, tire)
+        stiffness = load * np.maximum((ahead - behind) / (2.0 * SLOPE_STEP), 0.0) * dslip
+        state.motor_torque, torque_mean = lagged_torque(state.motor_torque, target, lag, lag_mean)
+        force_y = load * fy
+        # The implicit update's linearised F_x is capped where the friction circle leaves
+        # room beside F_y, so the applied force never leaves the circle.
+        grip_x = np.sqrt(np.maximum((tire.mu_max * load) ** 2 - force_y**2, 0.0))
+        change, force_x = implicit_wheel_change(torque_mean / vehicle.wheel_radius, load * fx, stiffness, geometry.wheel_mass, dt, grip_x)
+        state.wheel_speed = np.maximum(state.wheel_speed + change, 0.0)
+        cos_d, sin_d = np.cos(steer), np.sin(steer)
+        body_x = cos_d * force_x - sin_d * force_y
+        body_y = sin_d * force_x + cos_d * force_y
+        drag = vehicle.drag_a * np.tanh(state.vx / SPEED_FLOOR) + vehicle.drag_c * state.vx * np.abs(state.vx)
+        state.ax = (body_x.sum(axis=1) - drag) / vehicle.mass
+        state.ay = body_y.sum(axis=1) / vehicle.mass
+        yaw_accel = (geometry.wheel_x * body_y - geometry.wheel_y * body_x).sum(axis=1) / vehicle.yaw_inertia
+        state.vx = state.vx + dt * (state.ax + state.yaw_rate * state.vy)
+        state.vy = state.vy + dt * (state.ay - state.yaw_rate * state.vx)
+        state.yaw_rate = state.yaw_rate + dt * yaw_accel
+        cos_h, sin_h = np.cos(state.heading), np.sin(state.heading)
+        state.x = state.x + dt * (cos_h * state.vx - sin_h * state.vy)
+        state.y = state.y + dt * (sin_h * state.vx + cos_h * state.vy)
+        state.heading = state.heading + dt * state.yaw_rate
+        state.steer = state.steer + np.clip(steer_target - state.steer, -steering.rate_max * dt, steering.rate_max * dt)
+        for total, value in zip(sums, (force_x / np.maximum(load, 1e-9), fy, load, slip, slip_angle)):
+            total += value
+    return PlanarRecord(*(total / n_substeps for total in sums))
+
+
+def single_track_yaw_gain(vehicle: VehicleParams, front_stiffness: float, rear_stiffness: float, speed: float) -> float:
+    """Steady-state yaw-rate gain r/δ of the linear single-track model [1/s]:
+    V/(L + K_us V²), K_us = m (l_r C_r − l_f C_f)/(L C_f C_r), axle cornering stiffnesses C [N/rad]."""
+    length = vehicle.wheelbase
+    understeer = vehicle.mass * (vehicle.l_rear * rear_stiffness - vehicle.l_front * front_stiffness) / (length * front_stiffness * rear_stiffness)
+    return speed / (length + understeer * speed**2)

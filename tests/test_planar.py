@@ -1,0 +1,82 @@
+"""Planar four-wheel vehicle (issue 7's core; DESIGN §2.1–2.2): steady cornering against the
+linear single-track model, load transfer, friction circles, steering actuator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from envs.core.combined_slip import TIRE_MODELS, TireParams, tire_forces
+from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, normal_loads, planar_step, single_track_yaw_gain
+from envs.core.presets import FPEV2_KANON as KANON
+
+GEOMETRY = PlanarGeometry.of(KANON)
+
+
+def tire(n: int, mu: float = 1.0) -> TireParams:
+    return TireParams(np.full((n, 4), mu), np.full((n, 4), 0.16), np.full((n, 4), 0.8))
+
+
+def cruise_torque(speed: float) -> np.ndarray:
+    """Per-wheel torque that balances the driving resistance at `speed`."""
+    return np.full((1, 4), (KANON.drag_a + KANON.drag_c * speed**2) / 4 * KANON.wheel_radius)
+
+
+def steady_corner(model: str, speed: float, steer: float, seconds: float = 4.0) -> PlanarState:
+    state = PlanarState.rolling(1, speed)
+    for _ in range(int(seconds / 0.01)):
+        planar_step(model, KANON, GEOMETRY, SteeringParams(), state, tire(1), cruise_torque(speed), np.array([steer]), 1e-3, 10)
+    return state
+
+
+def cornering_stiffness(model: str) -> float:
+    """∂f_y/∂α at zero slip, per unit load."""
+    step = 1e-5
+    _, fy = tire_forces(model, np.zeros((1, 4)), np.full((1, 4), step), tire(1))
+    return float(fy[0, 0] / step)
+
+
+@pytest.mark.parametrize("model", TIRE_MODELS)
+def test_steady_cornering_matches_the_linear_single_track_model(model):
+    """Yaw-rate gain and sideslip at 6 m/s for a small steering angle on high μ: within 5 %
+    (issue 7). Cornering stiffness ∝ load makes the Kanon neutral-steering: r/δ = V/L."""
+    speed, steer = 6.0, 0.01
+    state = steady_corner(model, speed, steer)
+    c = cornering_stiffness(model)
+    front_load = KANON.mass * G * KANON.l_rear / KANON.wheelbase
+    c_front, c_rear = c * front_load, c * (KANON.mass * G - front_load)
+    gain = single_track_yaw_gain(KANON, c_front, c_rear, speed)
+    assert state.yaw_rate[0] / state.steer[0] == pytest.approx(gain, rel=0.05)
+    assert gain == pytest.approx(speed / KANON.wheelbase, rel=1e-9)
+    sideslip = steer * (KANON.l_rear - KANON.mass * KANON.l_front * speed**2 / (KANON.wheelbase * c_rear)) / KANON.wheelbase
+    assert np.arctan2(state.vy[0], state.vx[0]) == pytest.approx(sideslip, rel=0.05)
+
+
+def test_load_transfer_conserves_weight_and_loads_the_outer_and_rear_wheels():
+    loads = normal_loads(KANON, np.array([0.0, 3.0, 0.0]), np.array([0.0, 0.0, 4.0]))
+    np.testing.assert_allclose(loads.sum(axis=1), KANON.mass * G)
+    assert loads[0, 0] == pytest.approx(KANON.mass * G * KANON.l_rear / KANON.wheelbase / 2)
+    assert loads[1, 2:].sum() > loads[0, 2:].sum()  # accelerating: load to the rear
+    assert loads[2, 1] > loads[2, 0] and loads[2, 3] > loads[2, 2]  # turning left: load to the right
+
+
+@pytest.mark.parametrize("model", ["lambda_method", "brush"])
+def test_tire_forces_stay_inside_each_friction_circle(model):
+    """Full torque and full steering on μ = 0.4: |F| ≤ μmax N at every wheel and substep."""
+    state = PlanarState.rolling(1, 6.0)
+    mu = 0.4
+    for k in range(300):
+        torque = np.full((1, 4), (1.0 if k < 150 else -1.0) * 500.0)
+        record = planar_step(model, KANON, GEOMETRY, SteeringParams(), state, tire(1, mu), torque, np.array([0.35]), 1e-3, 1)
+        assert np.all(np.hypot(record.fx, record.fy) <= mu * (1 + 1e-9))
+        assert np.all(np.isfinite([state.vx, state.vy, state.yaw_rate]))
+
+
+def test_steering_follows_its_command_at_the_rate_limit_within_its_range():
+    steering = SteeringParams(angle_max=0.35, rate_max=1.0)
+    state = PlanarState.rolling(1, 5.0)
+    planar_step("brush", KANON, GEOMETRY, steering, state, tire(1), cruise_torque(5.0), np.array([1.0]), 1e-3, 100)
+    assert state.steer[0] == pytest.approx(0.1)
+    for _ in range(10):
+        planar_step("brush", KANON, GEOMETRY, steering, state, tire(1), cruise_torque(5.0), np.array([1.0]), 1e-3, 100)
+    assert state.steer[0] == pytest.approx(0.35)
