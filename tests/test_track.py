@@ -4,35 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from highway_env.road.lane import CircularLane, StraightLane
 
 from envs.core.track import build_track, curvature_at, lane_coordinates, mu_at, segment_point
+from envs.highway_track import highway_lanes, road_network
 
 #: A straight, a left arc of 90° (R = 15 m), a straight, a right arc of 180° (R = 10 m).
 LENGTHS = np.array([[20.0, 15.0 * np.pi / 2, 10.0, 10.0 * np.pi]])
 CURVATURES = np.array([[0.0, 1 / 15.0, 0.0, -1 / 10.0]])
 MUS = np.array([[1.0, 0.3, 0.8, 0.5]])
-
-
-def highway_lanes(track) -> list:
-    """The same track as highway-env lanes (its y axis is ours; its `clockwise` arcs sweep
-    with increasing phase, i.e. counter-clockwise in our x-y frame)."""
-    lanes = []
-    for k in range(LENGTHS.shape[1]):
-        x, y, h = track.start_x[0, k], track.start_y[0, k], track.start_heading[0, k]
-        kappa, length = CURVATURES[0, k], LENGTHS[0, k]
-        if kappa == 0.0:
-            end = np.array([x + length * np.cos(h), y + length * np.sin(h)])
-            lanes.append(StraightLane(np.array([x, y]), end, width=8.0))
-        else:
-            radius = 1.0 / abs(kappa)
-            left = kappa > 0
-            normal = np.array([-np.sin(h), np.cos(h)]) * (1 if left else -1)
-            center = np.array([x, y]) + radius * normal
-            start_phase = np.arctan2(y - center[1], x - center[0])
-            sweep = length / radius * (1 if left else -1)
-            lanes.append(CircularLane(center, radius, start_phase, start_phase + sweep, clockwise=left, width=8.0))
-    return lanes
 
 
 def test_segments_chain_end_to_start():
@@ -44,8 +23,11 @@ def test_segments_chain_end_to_start():
 
 
 def test_lane_coordinates_equal_highway_env_local_coordinates():
+    """Points scattered over each of highway-env's lanes (built from our track by
+    envs.highway_track) get our arc length and lateral offset equal to its local_coordinates."""
     track = build_track(LENGTHS, CURVATURES, MUS)
     lanes = highway_lanes(track)
+    assert len(road_network(track).lanes_list()) == len(lanes) == 4
     rng = np.random.default_rng(0)
     offsets = np.concatenate([[0.0], np.cumsum(LENGTHS[0])[:-1]])
     for k, lane in enumerate(lanes):
