@@ -99,17 +99,24 @@ class RoughnessSchedule:
             raise ValueError(f"roughness schedule is invalid: levels {levels} must increase and match damping {damping}")
         self.roughness = RoughnessIndex(distances, length, noise_std)
         self.levels, self.damping_levels = np.asarray(levels), np.asarray(damping)
+        self.last_scan_time = np.zeros(0)
 
     def reset(self, num_envs: int) -> None:
         self.roughness.reset(num_envs)
+        self.last_scan_time = np.zeros(num_envs)
 
     def clear(self, rows: np.ndarray) -> None:
         self.roughness.clear(rows)
+        self.last_scan_time[rows] = 0.0
 
-    def update(self, scan: np.ndarray, speed: np.ndarray, new_scan: np.ndarray, scan_period: float) -> None:
+    def update(self, scan: np.ndarray, speed: np.ndarray, new_scan: np.ndarray, scan_time: np.ndarray) -> None:
+        """New scans of rows `new_scan` taken at `scan_time` [s]: the distance travelled is
+        V times the time since each row's previous scan (one or more LiDAR periods)."""
         rows = np.flatnonzero(new_scan)
         if rows.size:
-            self.roughness.update(rows, scan[rows], speed[rows] * scan_period)
+            travel = speed[rows] * (scan_time[rows] - self.last_scan_time[rows])
+            self.roughness.update(rows, scan[rows], travel)
+            self.last_scan_time[rows] = scan_time[rows]
 
     @property
     def index(self) -> np.ndarray:
@@ -132,7 +139,7 @@ class Roughness(_DampingController):
         self.parts.append(self.schedule)
 
     def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
-        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
+        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.time - signals["scan_age"])
         return self.schedule.damping()
 
     def episode_metrics(self, done: np.ndarray) -> dict[str, np.ndarray]:
@@ -226,7 +233,7 @@ class PreviewSemiActive(BumpPreview):
         self.parts.append(self.schedule)
 
     def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
-        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.tractor.scan_period)
+        self.schedule.update(signals["scan"], signals["speed"], new_scan, self.time - signals["scan_age"])
         return self.schedule.damping()
 
 

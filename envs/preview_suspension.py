@@ -23,6 +23,7 @@ from envs.core.halfcar import (
     current_for_damping,
     damping_from_current,
     current_from_command,
+    explicit_step_limits,
     gas_spring,
     halfcar_forces,
     halfcar_step,
@@ -198,6 +199,24 @@ def build_tractor(config: dict[str, Any]) -> tuple[TractorParams, ValveParams]:
     return tractor, valve
 
 
+def check_integration(tractor: TractorParams, valve: ValveParams, config: dict[str, Any]) -> None:
+    """Reject settings the explicit physics cannot integrate stably (the front axle's mode on
+    its end stop, or its damping, too fast for the substep), and a passive reference the
+    valve cannot produce."""
+    name = "PreviewSuspension-v0"
+    stiff, damped = explicit_step_limits(tractor, valve, 1.0 / config["simulation_frequency"])
+    if stiff > 0.5 or damped > 1.0:
+        raise ValueError(
+            f"{name}: simulation_frequency={config['simulation_frequency']} is invalid for these tractor_params/damping_max: "
+            f"the front axle needs ω·dt ≤ 0.5 and c·dt/m ≤ 1 (got {stiff:.2f}, {damped:.2f}); raise simulation_frequency"
+        )
+    if not valve.damping_min <= tractor.passive_damping <= valve.damping_max:
+        raise ValueError(
+            f"{name}: passive_damping={tractor.passive_damping} is invalid: expected within the valve's range "
+            f"[damping_min={valve.damping_min}, damping_max={valve.damping_max}]"
+        )
+
+
 class SuspensionTractor:
     """Public data of the tractor a controller may read (its engineer knows them)."""
 
@@ -222,6 +241,7 @@ class PreviewSuspensionTask:
             self.gas: GasSpring | None = gas_spring(self.tractor) if config["spring_model"] == "gas" else None
         except ValueError as err:
             raise ValueError(f"PreviewSuspension-v0: tractor_params invalid: {err}") from None
+        check_integration(self.tractor, self.valve, config)
         self.mass_inverse = np.linalg.inv(body_mass_matrix(self.tractor))
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
@@ -584,7 +604,8 @@ class PreviewSuspensionEnv(TaskEnv):
     | +2 | time until that crest reaches the front axle, t = d/V (1 when none) | s | / 2, capped at 1 | 0…1 |
     | +3 | body vertical velocity above the front axle: leaky (2 s) integral of the accelerometer | m/s | / 0.2 | ±5 |
 
-    Accelerations are the last physics substep's; the scan is refreshed at
+    Accelerations, deflection and its rate are the last physics substep's (computed at its
+    start, 1 ms before the step ends); the pitch rate is the end state's. The scan is refreshed at
     `lidar_frequency` (15 Hz) and held in between. `envs.preview_suspension.decode_observation`
     returns the physical signals. The roughness index and the bump detector
     (`envs.core.road_sensing`) are computed by the baselines from the same scans; the
@@ -614,8 +635,9 @@ class PreviewSuspensionEnv(TaskEnv):
     `endstop_hits` (contacts begun), `improvement_body_accel_pct` and
     `improvement_tire_force_pct` (100·(1 − controlled/passive) against the passive twin on
     the same road: Tables 10/11's improvement), `passive_rms_body_accel`,
-    `passive_rms_tire_force_dyn` and `max_damper_power` (largest damper power input over the
-    substeps, W: ≤ 0, the damper never adds energy). There is no physical-limit oracle.
+    `passive_rms_tire_force_dyn` and `max_damper_power` (largest damper power input c·ṡ·(−ṡ)
+    over the substeps, W: ≤ 0 by construction, c ≥ 0; reported as a guard that the damper
+    never adds energy). There is no physical-limit oracle.
 
     ## Arguments
 
@@ -640,7 +662,10 @@ class PreviewSuspensionEnv(TaskEnv):
     | `comfort_weight`, `holding_weight`, `travel_weight`, `endstop_weight` | 1, 1, 0.1, 1 | reward weights |
     | `policy_frequency`, `simulation_frequency` | 50, 1000 | control and physics rates [Hz] |
 
-    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
+    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values; so
+    do settings the explicit physics cannot integrate stably (a light front axle or a large
+    `damping_max` at a low `simulation_frequency`: ω·dt ≤ 0.5 and c·dt/m ≤ 1 are required)
+    and a `passive_damping` outside [damping_min, damping_max].
 
     ## Vectorized environment
 

@@ -155,6 +155,10 @@ def test_invalid_input_is_rejected_with_a_clear_message():
         ({"tractor_params": {"rod_pressure": 1e5}}, "precharge"),
         ({"simulation_frequency": 525}, "simulation_frequency"),
         ({"bumps": 1.5}, "bumps"),
+        ({"simulation_frequency": 100}, "simulation_frequency"),
+        ({"damping_max": 2e5, "simulation_frequency": 200}, "simulation_frequency"),
+        ({"tractor_params": {"front_axle_mass": 1.0}}, "simulation_frequency"),
+        ({"damping_min": 2e4}, "passive_damping"),
         ({"damper": 1.0}, "unknown"),
     ):
         with pytest.raises(ValueError, match=words):
@@ -172,7 +176,7 @@ def test_no_nan_at_the_parameter_edges(spring, edge, seed):
     at the lowest and highest speeds and valve settings: every state stays finite and the
     buffers keep the travel bounded."""
     kwargs = dict(surface="pebble", bumps=8, bump_height=0.15, bump_length=0.2, duration=4.0, speed_kmh=(1.0, 40.0)[edge], spring_model=spring)
-    kwargs.update(dict(valve_time_constant=(1e-3, 1.0)[edge], damping_min=(0.0, 2e4)[edge], damping_max=(1.0, 2e5)[edge], lidar_noise=(0.0, 0.05)[edge]))
+    kwargs.update(dict(valve_time_constant=(1e-3, 1.0)[edge], damping_min=(0.0, 1.5e4)[edge], damping_max=(1.5e4, 2e5)[edge], lidar_noise=(0.0, 0.05)[edge]))
     env = PreviewSuspensionEnv(**kwargs)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
@@ -183,6 +187,20 @@ def test_no_nan_at_the_parameter_edges(spring, edge, seed):
         assert all(np.all(np.isfinite(a)) for a in task.state.arrays())
     assert info["episode_metrics"]["max_deflection"] < task.tractor.travel + 0.05
     assert info["episode_metrics"]["max_damper_power"] <= 0.0
+
+
+@pytest.mark.parametrize("frequency", [250, 500])
+def test_the_lowest_accepted_physics_rates_stay_finite(frequency):
+    """Rates the stability check accepts (default tractor, full valve range) survive
+    bang-bang commands on tall, short bumps at 40 km/h; a rate it rejects is refused."""
+    env = PreviewSuspensionEnv(scenario="transport", speed_kmh=40.0, bumps=3, bump_height=0.15, bump_length=0.2, simulation_frequency=frequency, duration=6.0)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(299):
+        obs, reward, *_ = env.step(rng.choice([-1.0, 1.0], 1))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+    with pytest.raises(ValueError, match="simulation_frequency"):
+        PreviewSuspensionEnv(simulation_frequency=100)
 
 
 def test_damper_power_stays_non_positive_under_any_command():

@@ -25,8 +25,9 @@ rubber buffers beyond ±55 mm. The damping c ≥ 0 comes from the proportional v
 Arrays have any leading shape (the environments use (N, 2): the controlled tractor and its
 passive twin on the same road). Integration is semi-implicit Euler: velocities from the
 forces at the old state, then positions from the new velocities; stable and accurate at the
-default 1 ms substep for the 7 Hz wheel hop and the 27 Hz end-stop contact
-(tests/test_halfcar.py).
+default 1 ms substep for the 7 Hz wheel hop and the ≈ 14 Hz mode of the axle on its end-stop
+buffer (tests/test_halfcar.py); `explicit_step_limits` gives the two numbers the
+environments bound to keep the explicit scheme stable.
 """
 
 from __future__ import annotations
@@ -199,8 +200,10 @@ def endstop_force(compression: np.ndarray, compression_rate: np.ndarray, params:
 
 
 def tire_force(compression: np.ndarray, compression_rate: np.ndarray, params: TractorParams) -> np.ndarray:
-    """Unilateral tire force [N] (eq. 7): k_t δ + c_t δ̇, never below zero."""
-    return np.maximum(params.tire_stiffness * compression + params.tire_damping * compression_rate, 0.0)
+    """Unilateral tire force [N] (eq. 7): k_t δ + c_t δ̇ while in contact (δ > 0), never
+    below zero: a tire off the ground, or leaving it, cannot pull the road."""
+    force = np.maximum(params.tire_stiffness * compression + params.tire_damping * compression_rate, 0.0)
+    return np.where(compression > 0.0, force, 0.0)
 
 
 # ------------------------------------------------------------------------------ valve
@@ -311,6 +314,17 @@ def halfcar_step(state: HalfCarState, forces: HalfCarForces, dt: float) -> None:
     state.heave += state.heave_rate * dt
     state.pitch += state.pitch_rate * dt
     state.axle += state.axle_rate * dt
+
+
+def explicit_step_limits(params: TractorParams, valve: ValveParams, dt: float) -> tuple[float, float]:
+    """(ω_max dt, c_max dt/m_f) of the front axle, its stiffest and most damped mode: the
+    axle on tire, spring and end-stop buffer, and on tire, valve and buffer damping. The
+    semi-implicit Euler update is stable for ω dt < 2 and c dt/m < 2; the environments
+    require ≤ 0.5 and ≤ 1 for accuracy margin."""
+    gas_stiffness = params.linear_stiffness if params.spring_model == "linear" else gas_spring(params).stiffness
+    stiffness = params.tire_stiffness + 2.0 * gas_stiffness + params.endstop_stiffness  # gas spring ≈ 2× stiffer at full bump
+    damping = params.tire_damping + valve.damping_max + params.endstop_damping
+    return float(np.sqrt(stiffness / params.front_axle_mass) * dt), float(damping * dt / params.front_axle_mass)
 
 
 def linear_matrices(params: TractorParams, damping: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
