@@ -168,6 +168,18 @@ def tire_forces(model: str, slip: np.ndarray, slip_angle: np.ndarray, tire: Tire
     return FORCE_MODELS[model](slip, slip_angle, tire)
 
 
+#: Half step of the central difference ∂f_x/∂λ (the force functions are smooth to ~1e-12).
+SLOPE_STEP = 1e-6
+
+
+def longitudinal_slope(model: str, slip: np.ndarray, slip_angle: np.ndarray, tire: TireParams) -> np.ndarray:
+    """max(∂f_x/∂λ, 0) by central differences: the stabilising slope the semi-implicit wheel
+    update linearises the tire force with (`envs.core.wheel.implicit_wheel_change`)."""
+    ahead, _ = tire_forces(model, slip + SLOPE_STEP, slip_angle, tire)
+    behind, _ = tire_forces(model, slip - SLOPE_STEP, slip_angle, tire)
+    return np.maximum((ahead - behind) / (2.0 * SLOPE_STEP), 0.0)
+
+
 def workload(fx: np.ndarray, fy: np.ndarray, mu_max: np.ndarray) -> np.ndarray:
     """Tire workload η = |F| / (μmax N) (eq. 2-19)."""
     return np.hypot(fx, fy) / mu_max

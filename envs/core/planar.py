@@ -29,14 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core.combined_slip import TireParams, tire_forces
+from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
 from envs.core.presets import VehicleParams
 from envs.core.tires import slip_ratio_and_slope
 from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
 
 G = 9.81
-#: Slip-ratio step of the numerical ∂f_x/∂λ in the implicit wheel update.
-SLOPE_STEP = 1e-6
 #: Speed floor [m/s] under which slip angles are not defined (the car is nearly stopped).
 SPEED_FLOOR = 0.1
 
@@ -158,9 +156,7 @@ def planar_step(
         _, speed, slip_angle, steer = wheel_kinematics(state, geometry)
         slip, dslip = slip_ratio_and_slope(state.wheel_speed, np.maximum(speed, SPEED_FLOOR))
         fx, fy = tire_forces(model, slip, slip_angle, tire)
-        ahead, _ = tire_forces(model, slip + SLOPE_STEP, slip_angle, tire)
-        behind, _ = tire_forces(model, slip - SLOPE_STEP, slip_angle, tire)
-        stiffness = load * np.maximum((ahead - behind) / (2.0 * SLOPE_STEP), 0.0) * dslip
+        stiffness = load * longitudinal_slope(model, slip, slip_angle, tire) * dslip
         state.motor_torque, torque_mean = lagged_torque(state.motor_torque, target, lag, lag_mean)
         force_y = load * fy
         # The implicit update's linearised F_x is capped where the friction circle leaves

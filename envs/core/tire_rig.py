@@ -19,13 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core.combined_slip import TireParams, tire_forces
+from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
 from envs.core.tires import slip_ratio_and_slope
 from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
-
-#: Half step of the central difference ∂f_x/∂λ (the force functions are smooth to ~1e-12).
-SLOPE_STEP = 1e-6
-
 
 @dataclass(frozen=True)
 class RigParams:
@@ -110,9 +106,7 @@ def rig_step(
         if k:  # the forces at the end of the previous substep
             sum_fx += fx
             sum_fy += fy
-        ahead, _ = tire_forces(model, slip + SLOPE_STEP, state.slip_angle, tire)
-        behind, _ = tire_forces(model, slip - SLOPE_STEP, state.slip_angle, tire)
-        stiffness = load * np.maximum((ahead - behind) / (2.0 * SLOPE_STEP), 0.0) * dslip
+        stiffness = load * longitudinal_slope(model, slip, state.slip_angle, tire) * dslip
         state.motor_torque, torque_mean = lagged_torque(state.motor_torque, target, lag, lag_mean)
         change, _ = implicit_wheel_change(torque_mean / rig.radius, load * fx, stiffness, rig.wheel_mass, dt, grip)
         state.wheel_speed = state.wheel_speed + change
