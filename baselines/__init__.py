@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from baselines.cornering import Conventional
+from baselines.cornering import LambdaMethod as CorneringLambdaMethod
 from baselines.bang_bang import BangBang, BangBangEstimated, BangBangTrueMap, BangBangUniform
 from baselines.base import Controller
 from baselines.slip_control import FullThrottle, SlipRatioControl, SlipRatioControlOracle
@@ -43,6 +45,10 @@ BASELINES: dict[str, dict[str, type]] = {
         "bump_preview": BumpPreview,
         "preview_semi_active": PreviewSemiActive,
         "skyhook": Skyhook,
+    },
+    "chassis/Cornering-v0": {
+        "lambda_method": CorneringLambdaMethod,
+        "conventional": Conventional,
     },
 }
 

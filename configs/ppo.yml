@@ -109,3 +109,22 @@ chassis/PreviewSuspension-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-1.0)"
+
+chassis/Cornering-v0:
+  # 500 Hz control (slip control needs it), sections of 0.6–1.2 s (300–600 steps). Dense
+  # per-step rewards (speed gained or lost, distance, lateral error): γ = 0.99 (horizon ≈
+  # 100 steps = 0.2 s, the slip and yaw dynamics' time scale). Train one agent per scenario:
+  # --env-kwargs scenario:'traction' (or 'braking'). docs/results.md records the 12-minute runs.
+  n_envs: 32
+  n_timesteps: !!float 1e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"

@@ -102,3 +102,22 @@ chassis/PreviewSuspension-v0:
   learning_rate: !!float 3e-4
   ent_coef: auto
   policy_kwargs: "dict(net_arch=[128, 128])"
+
+chassis/Cornering-v0:
+  # Same gradient-step economy as the other envs (4 gradient steps per 32 env steps): SAC
+  # with one gradient step per env step learns at ~100 steps/s on 2 cores. Train one agent
+  # per scenario (--env-kwargs scenario:'traction' or 'braking').
+  n_envs: 32
+  n_timesteps: !!float 5e5
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  buffer_size: 1000000
+  learning_starts: 10000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.99
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[128, 128])"

@@ -14,6 +14,7 @@ ENVIRONMENTS = {
     "chassis/TireWorkload-v0": ("envs.tire_workload:TireWorkloadEnv", "envs.tire_workload:TireWorkloadVectorEnv"),
     "chassis/StickSlip-v0": ("envs.stick_slip:StickSlipEnv", "envs.stick_slip:StickSlipVectorEnv"),
     "chassis/PreviewSuspension-v0": ("envs.preview_suspension:PreviewSuspensionEnv", "envs.preview_suspension:PreviewSuspensionVectorEnv"),
+    "chassis/Cornering-v0": ("envs.cornering:CorneringEnv", "envs.cornering:CorneringVectorEnv"),
 }
 
 for _env_id, (_entry, _vector_entry) in ENVIRONMENTS.items():

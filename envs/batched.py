@@ -62,8 +62,9 @@ class _TaskOwner:
     make_task: Callable[[int, dict[str, Any]], Any]
 
     def _build(self, num_envs: int, render_mode: str | None, kwargs: dict[str, Any]) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or 'rgb_array'")
+        modes = type(self).metadata["render_modes"]
+        if render_mode is not None and render_mode not in modes:
+            raise ValueError(f"render_mode={render_mode!r} is invalid: expected None or one of {modes}")
         self.task = type(self).make_task(num_envs, kwargs)
         self.config = self.task.config
         self.render_mode = render_mode
@@ -95,6 +96,9 @@ class TaskEnv(_TaskOwner, gym.Env):
         self.observation_space = self.task.single_observation_space
         self._index = np.zeros(1, dtype=np.int64)
         self._needs_seed = True
+        self._window: Any = None
+        # "human" shows every k-th step so the window plays at render_fps in simulated time.
+        self._render_every = max(1, round(1.0 / (self.dt * self.metadata["render_fps"])))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
@@ -112,15 +116,31 @@ class TaskEnv(_TaskOwner, gym.Env):
         info.update({key: float(value[0]) for key, value in parts.items()})
         if terminated[0] or truncated[0]:
             info["episode_metrics"] = {k: float(v[0]) for k, v in self.task.episode_metrics(self._index).items()}
+        if self.render_mode == "human" and self.task.steps[0] % self._render_every == 0:
+            self.render()
         return obs[0].copy(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
 
     def _step_info(self) -> dict[str, Any]:
         return {key: _row(value) for key, value in self.task.step_info().items()}
 
     def render(self) -> np.ndarray | None:
+        if self.render_mode == "human":
+            from envs.rendering import HumanWindow
+
+            frame = self.task.render_frame(0)
+            if self._window is None:
+                self._window = HumanWindow(str(self.spec.id if self.spec else type(self).__name__), frame.shape[1::-1])
+            self._window.show(frame)
+            return None
         if self.render_mode != "rgb_array":
             return None
         return self.task.render_frame(0)
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+        super().close()
 
 
 class TaskVectorEnv(_TaskOwner, VectorEnv):

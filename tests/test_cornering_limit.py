@@ -29,3 +29,21 @@ def test_entry_at_the_lateral_limit_leaves_no_traction():
     r = arc_limit(np.array([speed]), np.array([15.0]), np.array([0.4]), np.array([10.0]), np.array([False]))
     assert r["exit_speed"][0] == pytest.approx(speed, rel=1e-6)
     assert r["section_time"][0] == pytest.approx(10.0 / speed, rel=1e-6)
+
+
+def test_driving_resistance_slows_traction_and_helps_braking():
+    resistance = (109.0 / 847.0, 0.0)  # a/M only: a constant deceleration
+    kw = dict(radius=np.array([1e12]), mu=np.array([0.4]), length=np.array([20.0]))
+    traction = arc_limit(np.array([6.0]), braking=np.array([False]), resistance=resistance, **kw)
+    braking = arc_limit(np.array([6.0]), braking=np.array([True]), resistance=resistance, **kw)
+    assert traction["mean_long_accel"][0] == pytest.approx(0.4 * G - resistance[0], rel=1e-6)
+    assert braking["mean_long_accel"][0] == pytest.approx(-(0.4 * G + resistance[0]), rel=1e-6)
+
+
+def test_braking_ends_at_the_stop_speed_and_the_step_does_not_matter():
+    kw = dict(entry_speed=np.array([6.0]), radius=np.array([15.0]), mu=np.array([0.35]), length=np.array([30.0]), braking=np.array([True]))
+    coarse = arc_limit(**kw, resistance=(0.13, 7e-4), stop_speed=0.5, dt=5e-3)
+    fine = arc_limit(**kw, resistance=(0.13, 7e-4), stop_speed=0.5, dt=1e-5)
+    assert coarse["exit_speed"][0] == pytest.approx(0.5, abs=1e-9)
+    for key in ("section_time", "mean_long_accel"):
+        assert coarse[key][0] == pytest.approx(fine[key][0], rel=1e-5)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from envs.core.combined_slip import TIRE_MODELS, TireParams, tire_forces
-from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, normal_loads, planar_step, single_track_yaw_gain
+from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, normal_loads, planar_step, single_track_yaw_gain, steady_cornering
 from envs.core.presets import FPEV2_KANON as KANON
 
 GEOMETRY = PlanarGeometry.of(KANON)
@@ -80,3 +80,32 @@ def test_steering_follows_its_command_at_the_rate_limit_within_its_range():
     for _ in range(10):
         planar_step("brush", KANON, GEOMETRY, steering, state, tire(1), cruise_torque(5.0), np.array([1.0]), 1e-3, 100)
     assert state.steer[0] == pytest.approx(0.35)
+
+
+@pytest.mark.parametrize("model", TIRE_MODELS)
+def test_steady_cornering_start_balances_forces_and_holds_its_turn(model):
+    """The Newton solve for a steady turn (r = V/R, free-rolling wheels): simulated with the
+    drag balanced and the steering held, the car keeps its yaw rate and radius."""
+    speed, radius = np.array([6.0, 5.0]), np.array([15.0, -12.0])
+    state = steady_cornering(model, KANON, GEOMETRY, tire(2, 0.4), speed, 1.0 / radius)
+    assert state.yaw_rate == pytest.approx(speed / radius)
+    assert state.ay == pytest.approx(state.yaw_rate * state.vx)
+    assert np.hypot(state.vx, state.vy) == pytest.approx(speed)
+    assert np.all(state.heading == -np.arctan2(state.vy, state.vx))
+    steer = state.steer.copy()
+    for _ in range(50):  # 0.5 s
+        hold = np.repeat([[(KANON.drag_a + KANON.drag_c * 36) / 4 * KANON.wheel_radius]], 2, axis=0)
+        planar_step(model, KANON, GEOMETRY, SteeringParams(), state, tire(2, 0.4), hold, steer, 1e-3, 10)
+    speed_now = np.hypot(state.vx, state.vy)
+    np.testing.assert_allclose(state.yaw_rate / (speed_now / radius), 1.0, atol=0.03)
+
+
+def test_motor_torque_is_power_limited_at_speed():
+    """At 30 m/s (ω = 99 rad/s at the step's start, where the limit is evaluated) the 20 kW
+    front motors give at most 201 N m of their 500, the 25 kW rear ones 252 N m."""
+    state = PlanarState.rolling(1, 30.0)
+    torque = np.full((1, 4), 1000.0)
+    planar_step("brush", KANON, GEOMETRY, SteeringParams(), state, tire(1), torque, np.zeros(1), 1e-3, 200)
+    omega = 30.0 / KANON.wheel_radius
+    assert state.motor_torque[0, 0] == pytest.approx(20e3 / omega, rel=1e-3)
+    assert state.motor_torque[0, 2] == pytest.approx(25e3 / omega, rel=1e-3)

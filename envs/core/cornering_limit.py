@@ -5,7 +5,10 @@ friction circle leaves beside the centripetal demand: a_x = ±sqrt((μ g)² − 
 Integrated in time (RK4) from the entry speed until the arc's end, or until the mass stops
 when braking, this gives the limit's exit speed, section time and mean longitudinal
 acceleration (exit − entry speed over the time). Traction is capped where V²/R reaches μg:
-beyond, the lateral demand alone uses the whole circle.
+beyond, the lateral demand alone uses the whole circle. The car's driving resistance
+F_DR = a + cV² (eq. 3-5) acts on top of the tires: it slows traction and helps braking, for
+the limit as for the car. Braking may end at a stop speed above zero (the environment ends a
+braking episode there).
 """
 
 from __future__ import annotations
@@ -15,30 +18,41 @@ import numpy as np
 G = 9.81
 
 
-def _rates(speed: np.ndarray, radius: np.ndarray, mu: np.ndarray, sign: np.ndarray) -> np.ndarray:
-    lateral = np.maximum(speed, 0.0) ** 2 / radius
-    return sign * np.sqrt(np.maximum((mu * G) ** 2 - lateral**2, 0.0))
+def _rates(speed: np.ndarray, radius: np.ndarray, mu: np.ndarray, sign: np.ndarray, resistance: tuple[float, float]) -> np.ndarray:
+    speed = np.maximum(speed, 0.0)
+    lateral = speed**2 / radius
+    return sign * np.sqrt(np.maximum((mu * G) ** 2 - lateral**2, 0.0)) - resistance[0] - resistance[1] * speed**2
 
 
-def arc_limit(entry_speed: np.ndarray, radius: np.ndarray, mu: np.ndarray, length: np.ndarray, braking: np.ndarray, dt: float = 1e-3) -> dict[str, np.ndarray]:
+def arc_limit(
+    entry_speed: np.ndarray,
+    radius: np.ndarray,
+    mu: np.ndarray,
+    length: np.ndarray,
+    braking: np.ndarray,
+    resistance: tuple[float, float] = (0.0, 0.0),
+    stop_speed: float = 0.0,
+    dt: float = 1e-3,
+) -> dict[str, np.ndarray]:
     """Exit speed [m/s], section time [s] and mean longitudinal acceleration [m/s²] (negative
-    when braking) of the friction-circle limit on arcs (N,); `braking` (N,) bool. The last
-    step is cut where the arc ends or the speed reaches zero (linear interpolation)."""
+    when braking) of the friction-circle limit on arcs (N,); `braking` (N,) bool;
+    `resistance` the driving resistance per unit mass (a/M [m/s²], c/M [1/m]). The last step
+    is cut where the arc ends or the speed reaches `stop_speed` (linear interpolation)."""
     sign = np.where(braking, -1.0, 1.0)
     speed = np.asarray(entry_speed, dtype=np.float64).copy()
     distance, time = np.zeros_like(speed), np.zeros_like(speed)
     running = np.ones(speed.shape, dtype=bool)
     exit_speed, exit_time = speed.copy(), np.zeros_like(speed)
     for _ in range(int(1e6)):
-        k1 = _rates(speed, radius, mu, sign)
-        k2 = _rates(speed + 0.5 * dt * k1, radius, mu, sign)
-        k3 = _rates(speed + 0.5 * dt * k2, radius, mu, sign)
-        k4 = _rates(speed + dt * k3, radius, mu, sign)
+        k1 = _rates(speed, radius, mu, sign, resistance)
+        k2 = _rates(speed + 0.5 * dt * k1, radius, mu, sign, resistance)
+        k3 = _rates(speed + 0.5 * dt * k2, radius, mu, sign, resistance)
+        k4 = _rates(speed + dt * k3, radius, mu, sign, resistance)
         new_speed = speed + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
         new_distance = distance + 0.5 * dt * (speed + np.maximum(new_speed, 0.0))
-        # Fraction of the step at which the arc ends or the speed crosses zero.
+        # Fraction of the step at which the arc ends or the speed crosses the stop speed.
         to_end = np.where(new_distance > distance, (length - distance) / np.maximum(new_distance - distance, 1e-12), np.inf)
-        to_stop = np.where(new_speed < 0.0, speed / np.maximum(speed - new_speed, 1e-12), np.inf)
+        to_stop = np.where(new_speed < stop_speed, (speed - stop_speed) / np.maximum(speed - new_speed, 1e-12), np.inf)
         fraction = np.minimum(to_end, to_stop)
         ends = running & (fraction <= 1.0)
         exit_speed = np.where(ends, np.maximum(speed + fraction * (new_speed - speed), 0.0), exit_speed)

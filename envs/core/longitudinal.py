@@ -23,6 +23,7 @@ form each substep.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,6 +31,9 @@ from envs.core.presets import VehicleParams
 from envs.core.roads import MU_MAX, SLIP_PEAK, RoadBatch, friction_coefficient, surface_at
 from envs.core.tires import slip_ratio_and_slope
 from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
+
+if TYPE_CHECKING:
+    from envs.core.planar import PlanarGeometry
 
 GRAVITY = 9.81
 WHEELS_PER_AXLE = 2.0
@@ -152,8 +156,10 @@ def consistent_normal_loads(
     return np.maximum(base + gain * total[:, None], 0.0)
 
 
-def motor_torque_limit(wheel_speed: np.ndarray, v: VehicleArrays) -> np.ndarray:
-    """Motoring torque limit min(T_max, P_max/|ω|), faded to 0 near the maximum speed."""
+def motor_torque_limit(wheel_speed: np.ndarray, v: "VehicleArrays | PlanarGeometry") -> np.ndarray:
+    """Motoring torque limit min(T_max, P_max/|ω|), faded to 0 near the maximum speed; ω
+    [rad/s] broadcast against v's per-axle (VehicleArrays) or per-wheel (PlanarGeometry)
+    torque_max, power_max, speed_max and fade_gain."""
     abs_speed = np.abs(wheel_speed)
     limit = np.minimum(v.torque_max, v.power_max / np.maximum(abs_speed, 1e-6))
     fade = np.minimum(np.maximum(v.fade_gain * (v.speed_max - abs_speed), 0.0), 1.0)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
+from envs.core.longitudinal import SPEED_FADE, motor_torque_limit
 from envs.core.presets import VehicleParams
 from envs.core.tires import slip_ratio_and_slope
 from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
@@ -74,23 +75,31 @@ class PlanarState:
 
 @dataclass(frozen=True)
 class PlanarGeometry:
-    """Wheel positions in the body frame and per-wheel constants of a VehicleParams."""
+    """Wheel positions in the body frame and per-wheel constants of a VehicleParams, each (4,)
+    in the order FL, FR, RL, RR. The motor fields are those `motor_torque_limit` reads."""
 
     wheel_x: np.ndarray
     wheel_y: np.ndarray
     wheel_mass: np.ndarray  # J/r² per wheel [kg]
-    torque_max: np.ndarray
+    torque_max: np.ndarray  # zero on undriven axles
+    power_max: np.ndarray
+    speed_max: np.ndarray  # wheel speed ω where the motor torque has faded to 0 [rad/s]
+    fade_gain: np.ndarray
 
     @classmethod
     def of(cls, vehicle: VehicleParams) -> "PlanarGeometry":
         lf, lr = vehicle.l_front, vehicle.l_rear
         tf, tr = vehicle.track_front / 2, vehicle.track_rear / 2
-        inertia = np.repeat(np.asarray(vehicle.wheel_inertia, dtype=np.float64), 2)
+        per_wheel = lambda axles: np.repeat(np.asarray(axles, dtype=np.float64), 2)  # noqa: E731
+        speed_max = per_wheel(vehicle.motor_speed_max)
         return cls(
             np.array([lf, lf, -lr, -lr]),
             np.array([tf, -tf, tr, -tr]),
-            inertia / vehicle.wheel_radius**2,
-            np.repeat(np.asarray(vehicle.motor_torque_max, dtype=np.float64), 2),
+            per_wheel(vehicle.wheel_inertia) / vehicle.wheel_radius**2,
+            per_wheel(vehicle.motor_torque_max) * per_wheel(vehicle.driven),
+            per_wheel(vehicle.motor_power_max),
+            speed_max,
+            1.0 / (SPEED_FADE * speed_max),
         )
 
 
@@ -107,18 +116,39 @@ def normal_loads(vehicle: VehicleParams, ax: np.ndarray, ay: np.ndarray) -> np.n
     return np.maximum(loads, 0.0)
 
 
-def wheel_kinematics(state: PlanarState, geometry: PlanarGeometry) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(wheel-frame longitudinal speed, contact speed |V_i|, slip angle α_i, steer angle δ_i), each (N, 4)."""
-    u = state.vx[:, None] - state.yaw_rate[:, None] * geometry.wheel_y
-    v = state.vy[:, None] + state.yaw_rate[:, None] * geometry.wheel_x
+def wheel_kinematics(
+    vx: np.ndarray, vy: np.ndarray, yaw_rate: np.ndarray, steer_angle: np.ndarray, geometry: PlanarGeometry
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(wheel-frame longitudinal speed, contact speed |V_i|, slip angle α_i, steer angle δ_i),
+    each (N, 4), from body velocities, yaw rate and front steering angle (N,): the model's
+    own kinematics, and a controller's from measured signals."""
+    u = vx[:, None] - yaw_rate[:, None] * geometry.wheel_y
+    v = vy[:, None] + yaw_rate[:, None] * geometry.wheel_x
     steer = np.zeros_like(u)
-    steer[:, :2] = state.steer[:, None]
+    steer[:, :2] = steer_angle[:, None]
     cos_d, sin_d = np.cos(steer), np.sin(steer)
     longitudinal = cos_d * u + sin_d * v
     lateral = -sin_d * u + cos_d * v
     speed = np.hypot(longitudinal, lateral)
     slip_angle = -np.arctan2(lateral, np.maximum(longitudinal, SPEED_FLOOR))
     return longitudinal, speed, slip_angle, steer
+
+
+def to_body_frame(steer: np.ndarray, force_x: np.ndarray, force_y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Wheel-frame tire forces (N, 4) turned by the wheels' steering angles into the body frame."""
+    cos_d, sin_d = np.cos(steer), np.sin(steer)
+    return cos_d * force_x - sin_d * force_y, sin_d * force_x + cos_d * force_y
+
+
+def yaw_moment(geometry: PlanarGeometry, body_x: np.ndarray, body_y: np.ndarray) -> np.ndarray:
+    """Σ(x_i F_y,i − y_i F_x,i) about the CG [N m], (N,)."""
+    return (geometry.wheel_x * body_y - geometry.wheel_y * body_x).sum(axis=1)
+
+
+def driving_resistance(vehicle: VehicleParams, vx: np.ndarray) -> np.ndarray:
+    """F_DR = a + c v² against the motion (eq. 3-5, b = 0 for the presets here; the constant
+    part smoothed over SPEED_FLOOR so a stopped car is not pushed backwards)."""
+    return vehicle.drag_a * np.tanh(vx / SPEED_FLOOR) + vehicle.drag_c * vx * np.abs(vx)
 
 
 @dataclass(frozen=True)
@@ -148,12 +178,13 @@ def planar_step(
     steer_command (N,) [rad] are held over the step; tire (N, 4) per-wheel parameters (the
     track's μmax under each wheel)."""
     lag, lag_mean = lag_factors(dt, vehicle.motor_time_constant)
-    target = np.clip(torque_command, -geometry.torque_max, geometry.torque_max)
+    limit = motor_torque_limit(state.wheel_speed / vehicle.wheel_radius, geometry)
+    target = np.clip(torque_command, -limit, limit)
     steer_target = np.clip(steer_command, -steering.angle_max, steering.angle_max)
     sums = [np.zeros_like(target) for _ in range(5)]
     for _ in range(n_substeps):
         load = normal_loads(vehicle, state.ax, state.ay)
-        _, speed, slip_angle, steer = wheel_kinematics(state, geometry)
+        _, speed, slip_angle, steer = wheel_kinematics(state.vx, state.vy, state.yaw_rate, state.steer, geometry)
         slip, dslip = slip_ratio_and_slope(state.wheel_speed, np.maximum(speed, SPEED_FLOOR))
         fx, fy = tire_forces(model, slip, slip_angle, tire)
         stiffness = load * longitudinal_slope(model, slip, slip_angle, tire) * dslip
@@ -164,13 +195,10 @@ def planar_step(
         grip_x = np.sqrt(np.maximum((tire.mu_max * load) ** 2 - force_y**2, 0.0))
         change, force_x = implicit_wheel_change(torque_mean / vehicle.wheel_radius, load * fx, stiffness, geometry.wheel_mass, dt, grip_x)
         state.wheel_speed = np.maximum(state.wheel_speed + change, 0.0)
-        cos_d, sin_d = np.cos(steer), np.sin(steer)
-        body_x = cos_d * force_x - sin_d * force_y
-        body_y = sin_d * force_x + cos_d * force_y
-        drag = vehicle.drag_a * np.tanh(state.vx / SPEED_FLOOR) + vehicle.drag_c * state.vx * np.abs(state.vx)
-        state.ax = (body_x.sum(axis=1) - drag) / vehicle.mass
+        body_x, body_y = to_body_frame(steer, force_x, force_y)
+        state.ax = (body_x.sum(axis=1) - driving_resistance(vehicle, state.vx)) / vehicle.mass
         state.ay = body_y.sum(axis=1) / vehicle.mass
-        yaw_accel = (geometry.wheel_x * body_y - geometry.wheel_y * body_x).sum(axis=1) / vehicle.yaw_inertia
+        yaw_accel = yaw_moment(geometry, body_x, body_y) / vehicle.yaw_inertia
         state.vx = state.vx + dt * (state.ax + state.yaw_rate * state.vy)
         state.vy = state.vy + dt * (state.ay - state.yaw_rate * state.vx)
         state.yaw_rate = state.yaw_rate + dt * yaw_accel
@@ -182,6 +210,59 @@ def planar_step(
         for total, value in zip(sums, (force_x / np.maximum(load, 1e-9), fy, load, slip, slip_angle)):
             total += value
     return PlanarRecord(*(total / n_substeps for total in sums))
+
+
+def _cornering_residual(model: str, vehicle: VehicleParams, geometry: PlanarGeometry, tire: TireParams, state: PlanarState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(lateral, yaw) acceleration residuals of free-rolling wheels (λ = 0) in a steady turn
+    (v̇_y = 0: a_y = r v_x; ṙ = 0), and the longitudinal specific force a_x."""
+    load = normal_loads(vehicle, state.ax, state.ay)
+    _, _, slip_angle, steer = wheel_kinematics(state.vx, state.vy, state.yaw_rate, state.steer, geometry)
+    fx, fy = tire_forces(model, np.zeros_like(slip_angle), slip_angle, tire)
+    body_x, body_y = to_body_frame(steer, load * fx, load * fy)
+    lateral = body_y.sum(axis=1) / vehicle.mass - state.yaw_rate * state.vx
+    yaw = yaw_moment(geometry, body_x, body_y) / vehicle.yaw_inertia
+    return lateral, yaw, (body_x.sum(axis=1) - driving_resistance(vehicle, state.vx)) / vehicle.mass
+
+
+def steady_cornering(
+    model: str, vehicle: VehicleParams, geometry: PlanarGeometry, tire: TireParams, speed: np.ndarray, curvature: np.ndarray, iterations: int = 12
+) -> PlanarState:
+    """The car in a steady turn of `curvature` (N,) [1/m] at CG speed `speed` (N,), wheels
+    rolling freely, at the origin with its velocity along +x (heading = −sideslip).
+
+    Newton's method on (v_y, δ) with a finite-difference Jacobian: the lateral force balance
+    m a_y = m r v_x and zero yaw moment at r = V κ, loads from the steady accelerations. The
+    turn must lie inside the tires' lateral limit (the environments check it). Driving
+    resistance and the front wheels' steered drag are not balanced: the car starts to slow
+    unless the controller drives it.
+    """
+    speed = np.asarray(speed, dtype=np.float64)
+    state = PlanarState.rolling(speed.shape[0], speed)
+    state.yaw_rate = speed * curvature
+    vy = state.yaw_rate * vehicle.l_rear  # zero rear slip: the kinematic start
+    steer = vehicle.wheelbase * curvature
+    step = 1e-6
+
+    def residual(vy: np.ndarray, steer: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        state.vy, state.steer = vy, steer
+        state.vx = np.sqrt(np.maximum(speed**2 - vy**2, 0.0))
+        state.ax, state.ay = -state.yaw_rate * vy, state.yaw_rate * state.vx
+        return _cornering_residual(model, vehicle, geometry, tire, state)
+
+    for _ in range(iterations):
+        f_lat, f_yaw, _ = residual(vy, steer)
+        d_lat_v, d_yaw_v = (np.subtract(residual(vy + step, steer)[:2], (f_lat, f_yaw))) / step
+        d_lat_s, d_yaw_s = (np.subtract(residual(vy, steer + step)[:2], (f_lat, f_yaw))) / step
+        det = d_lat_v * d_yaw_s - d_lat_s * d_yaw_v
+        det = np.where(np.abs(det) < 1e-12, 1e-12, det)
+        vy = np.clip(vy - (f_lat * d_yaw_s - f_yaw * d_lat_s) / det, -0.5 * speed, 0.5 * speed)
+        steer = np.clip(steer - (d_lat_v * f_yaw - d_yaw_v * f_lat) / det, -0.5, 0.5)
+    _, _, ax = residual(vy, steer)
+    state.ax = ax
+    _, contact_speed, _, _ = wheel_kinematics(state.vx, state.vy, state.yaw_rate, state.steer, geometry)
+    state.wheel_speed = contact_speed
+    state.heading = -np.arctan2(state.vy, state.vx)
+    return state
 
 
 def single_track_yaw_gain(vehicle: VehicleParams, front_stiffness: float, rear_stiffness: float, speed: float) -> float:

@@ -1,0 +1,611 @@
+"""chassis/Cornering-v0: accelerating or braking through a low-friction corner with four
+in-wheel motors (Fuse-thesis chapters 5–6, the FPEV2-Kanon's cornering experiments)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.car import draw
+from envs.config import VEHICLE_DEFAULTS, VEHICLE_VALIDATORS, Validator, build_vehicle, check_rates, choice, number, number_or_range, resolve_config
+from envs.core import rng
+from envs.core.combined_slip import TIRE_MODELS, TireParams, workload
+from envs.core.cornering_limit import arc_limit
+from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, planar_step, steady_cornering, wheel_kinematics
+from envs.core.tires import slip_ratio
+from envs.core.track import Track, build_track, curvature_at, lane_coordinates, mu_at
+
+#: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
+#: [rad], curvature × length [m], slip angle [rad].
+SPEED_SCALE = 10.0
+LATERAL_SPEED_SCALE = 2.0
+YAW_RATE_SCALE = 1.0
+HEADING_SCALE = 0.5
+CURVATURE_SCALE = 10.0
+SLIP_ANGLE_SCALE = 0.2
+#: Uniform draws per reset and environment: radius, μmax, entry speed, direction, turn side.
+RESET_DRAWS = 5
+#: Time step [s] of the friction-circle limit's integration (RK4; within 1e-6 of 1e-4 s).
+ORACLE_DT = 5e-3
+#: The entry's lateral demand V²/R may use at most this share of μmax g (steady start).
+MAX_ENTRY_UTILIZATION = 0.95
+#: Control steps of CG positions kept for drawing the travelled path.
+TRAIL_LENGTH = 1000
+#: Track segments: approach straight, arc, exit straight.
+APPROACH, ARC, EXIT = 0, 1, 2
+METRICS = (
+    "mean_long_accel",
+    "exit_speed",
+    "section_time",
+    "section_distance",
+    "max_lateral_error",
+    "mean_workload",
+    "min_workload",
+    "off_road",
+    "completed",
+    "oracle_mean_long_accel",
+    "oracle_exit_speed",
+    "oracle_section_time",
+    "on_path",
+    "limit_ratio",
+)
+
+
+def _distances(key: str, value: Any) -> tuple[float, ...]:
+    ok = isinstance(value, (list, tuple)) and 1 <= len(value) <= 16
+    if ok:
+        try:
+            values = tuple(number(0.0, 100.0)(key, v) for v in value)
+        except ValueError:
+            ok = False
+    if not ok or list(values) != sorted(values):
+        raise ValueError(f"{key}={value!r} is invalid: expected 1 to 16 increasing distances in [0, 100] m")
+    return values
+
+
+def _mu_or_none(key: str, value: Any) -> Any:
+    return None if value is None else number(0.05, 2.0)(key, value)
+
+
+def default_config() -> dict[str, Any]:
+    """Every keyword of Cornering-v0 with its default (the `default` scenario)."""
+    return {
+        "scenario": "default",
+        "direction": "random",
+        "tire_model": "magic_formula",
+        **VEHICLE_DEFAULTS,
+        "radius": (12.0, 20.0),
+        "arc_angle_deg": 30.0,
+        "turn": "random",
+        "mu_max": (0.35, 0.5),
+        "mu_exit": None,
+        "entry_speed": (4.0, 6.0),
+        "lambda_p0": 0.16,
+        "phi": 0.8,
+        "steer_angle_max": SteeringParams().angle_max,
+        "steer_rate_max": SteeringParams().rate_max,
+        "lane_width": 4.0,
+        "path_tolerance": 0.2,
+        "approach_length": 10.0,
+        "exit_length": 20.0,
+        "preview_distances": (0.0, 2.0, 4.0, 8.0, 12.0),
+        "stop_speed": 0.5,
+        "duration": 10.0,
+        "policy_frequency": 500,
+        "simulation_frequency": 1000,
+        "speed_noise_std": 0.0,
+        "yaw_rate_noise_std": 0.0,
+        "accel_noise_std": 0.0,
+        "progress_weight": 1.0,
+        "accel_weight": 1.0,
+        "lateral_weight": 1.0,
+        "off_road_penalty": 2.0,
+    }
+
+
+#: The thesis' experiment: the FPEV2-Kanon enters a slippery corner at V_ref = 6 m/s. With
+#: R = 15 m and μmax = 0.35 the entry's lateral acceleration V²/R = 2.4 m/s² is 70 % of the
+#: friction limit μmax g, leaving ±2.45 m/s² along the path at the entry.
+CORNER = {"radius": 15.0, "mu_max": 0.35, "entry_speed": 6.0, "turn": "left"}
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "default": {},
+    "traction": {**CORNER, "direction": "traction"},
+    "braking": {**CORNER, "direction": "braking"},
+}
+
+VALIDATORS: dict[str, Validator] = {
+    "scenario": choice(tuple(SCENARIOS)),
+    "direction": choice(("traction", "braking", "random")),
+    "tire_model": choice(TIRE_MODELS),
+    **VEHICLE_VALIDATORS,
+    "radius": number_or_range(3.0, 500.0),
+    "arc_angle_deg": number(5.0, 180.0),
+    "turn": choice(("left", "right", "random")),
+    "mu_max": number_or_range(0.05, 2.0),
+    "mu_exit": _mu_or_none,
+    "entry_speed": number_or_range(1.0, 40.0),
+    "lambda_p0": number(0.02, 0.5),
+    "phi": number(0.2, 2.0),
+    "steer_angle_max": number(0.01, 1.0),
+    "steer_rate_max": number(0.01, 100.0),
+    "lane_width": number(0.5, 50.0),
+    "path_tolerance": number(0.01, 25.0),
+    "approach_length": number(1.0, 200.0),
+    "exit_length": number(1.0, 200.0),
+    "preview_distances": _distances,
+    "stop_speed": number(0.1, 5.0),
+    "duration": number(0.1, 120.0),
+    "policy_frequency": number(1, 10000, integer=True),
+    "simulation_frequency": number(1, 100000, integer=True),
+    "speed_noise_std": number(0.0, 10.0),
+    "yaw_rate_noise_std": number(0.0, 10.0),
+    "accel_noise_std": number(0.0, 100.0),
+    "progress_weight": number(0.0, 1e3),
+    "accel_weight": number(0.0, 1e3),
+    "lateral_weight": number(0.0, 1e3),
+    "off_road_penalty": number(0.0, 1e6),
+}
+
+
+def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """Validated configuration of Cornering-v0 (defaults ← scenario ← kwargs)."""
+    config = resolve_config("Cornering-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
+    check_rates("Cornering-v0", config)
+    if config["simulation_frequency"] < 500:
+        raise ValueError(f"Cornering-v0: simulation_frequency={config['simulation_frequency']} is invalid: the wheel slip dynamics need a physics step of at most 2 ms (>= 500 Hz)")
+    worst = config["entry_speed"][1] ** 2 / (config["radius"][0] * config["mu_max"][0] * G)
+    if worst > MAX_ENTRY_UTILIZATION:
+        raise ValueError(
+            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, mu_max={config['mu_max']} are invalid: "
+            f"the fastest entry on the tightest, most slippery arc needs V²/R = {worst:.2f} μmax g, expected at most {MAX_ENTRY_UTILIZATION}"
+        )
+    if config["stop_speed"] >= config["entry_speed"][0]:
+        raise ValueError(f"Cornering-v0: stop_speed={config['stop_speed']} is invalid: it must be below the entry speed {config['entry_speed']}")
+    return config
+
+
+def observation_size(config: dict[str, Any]) -> int:
+    return 12 + len(config["preview_distances"]) + 8 + 1 + 5
+
+
+def observation_bounds(config: dict[str, Any]) -> np.ndarray:
+    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
+    preview = len(config["preview_distances"])
+    high = np.full(observation_size(config), 5.0, dtype=np.float32)
+    high[7] = 1.0  # steering angle over its range
+    high[12 + preview + 4 : 12 + preview + 8] = 5.0  # slip angles
+    high[12 + preview : 12 + preview + 4] = 1.0  # slip ratios
+    high[-6:] = 1.0  # direction and previous action
+    return high
+
+
+class CorneringTask:
+    """Batched task logic of Cornering-v0; the single env is a batch of one."""
+
+    def __init__(self, num_envs: int, config: dict[str, Any]):
+        self.num_envs = num_envs
+        self.config = config
+        self.vehicle = build_vehicle(config)
+        self.geometry = PlanarGeometry.of(self.vehicle)
+        self.steering = SteeringParams(config["steer_angle_max"], config["steer_rate_max"])
+        self.model = config["tire_model"]
+        self.dt = 1.0 / config["policy_frequency"]
+        self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
+        self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
+        self.half_width = 0.5 * config["lane_width"]
+        self.preview = np.asarray(config["preview_distances"])
+        self.noise = (config["speed_noise_std"], config["yaw_rate_noise_std"], config["accel_noise_std"])
+        self.dt_column = np.full(num_envs, self.dt)
+
+        zeros = lambda: np.zeros(num_envs)  # noqa: E731
+        self.state = PlanarState.rolling(num_envs, 1.0)
+        self.track = build_track(np.ones((num_envs, 3)), np.zeros((num_envs, 3)), np.ones((num_envs, 3)))
+        self.tire = TireParams(np.ones((num_envs, 4)), np.full((num_envs, 4), config["lambda_p0"]), np.full((num_envs, 4), config["phi"]))
+        self.streams = rng.seed_states(np.arange(num_envs))
+        self.steps = np.zeros(num_envs, dtype=np.int64)
+        self.radius, self.entry_speed, self.sign = zeros(), zeros(), np.ones(num_envs)
+        self.s, self.lateral, self.heading_error, self.speed = zeros(), zeros(), zeros(), zeros()
+        self.prev_action = np.zeros((num_envs, 5))
+        self.eta_sum = np.zeros((num_envs, 4))
+        self.eta = np.zeros((num_envs, 4))
+        self.max_lateral = zeros()
+        self.end_time, self.end_speed, self.end_s = zeros(), zeros(), zeros()
+        self.off_road, self.completed = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
+        self.oracle = {key: zeros() for key in ("exit_speed", "section_time", "mean_long_accel")}
+        self.last_record: Any = None
+        self.trail = np.zeros((num_envs, TRAIL_LENGTH, 2))  # recent CG positions, for rendering
+        self.obs = np.zeros((num_envs, observation_size(config)), dtype=np.float32)
+        self.obs_high = observation_bounds(config)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (5,), np.float32)
+        self.single_observation_space = box(self.obs_high)
+        self.primary_metric = ("limit_ratio", 1.0)
+
+    # ---------------------------------------------------------------- reset
+    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
+        self.streams[index] = rng.seed_states(seeds)
+
+    @property
+    def arc_start(self) -> np.ndarray:
+        return self.track.start_s[:, ARC]
+
+    @property
+    def arc_end(self) -> np.ndarray:
+        return self.track.start_s[:, ARC] + self.track.length[:, ARC]
+
+    def reset(self, index: np.ndarray) -> None:
+        """Draw new corners for rows `index` from their own streams; start them in steady
+        cornering at the arc's entry; solve their friction-circle limits."""
+        cfg = self.config
+        self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
+        radius = draw(cfg["radius"], u[:, 0])
+        mu = draw(cfg["mu_max"], u[:, 1])
+        speed = draw(cfg["entry_speed"], u[:, 2])
+        braking = (u[:, 3] < 0.5) if cfg["direction"] == "random" else np.full(len(index), cfg["direction"] == "braking")
+        left = (u[:, 4] < 0.5) if cfg["turn"] == "random" else np.full(len(index), cfg["turn"] == "left")
+        curvature = np.where(left, 1.0, -1.0) / radius
+        self.radius[index], self.entry_speed[index], self.sign[index] = radius, speed, np.where(braking, -1.0, 1.0)
+        self._build_tracks(index, curvature, mu)
+        self.tire.mu_max[index] = mu[:, None]
+        tire = self.tire.take(index)
+        start = steady_cornering(self.model, self.vehicle, self.geometry, tire, speed, curvature)
+        for name, value in vars(start).items():
+            getattr(self.state, name)[index] = value
+        self.steps[index] = 0
+        self.prev_action[index] = 0.0
+        self.eta_sum[index] = 0.0
+        self.eta[index] = 0.0
+        self.max_lateral[index] = 0.0
+        self.off_road[index], self.completed[index] = False, False
+        self.end_time[index], self.end_speed[index], self.end_s[index] = 0.0, speed, 0.0
+        limit = arc_limit(speed, radius, mu, radius * np.deg2rad(cfg["arc_angle_deg"]), braking, self._resistance(), cfg["stop_speed"], ORACLE_DT)
+        for key, value in limit.items():
+            self.oracle[key][index] = value
+        self._locate(index)
+        self.trail[index] = np.stack([self.state.x[index], self.state.y[index]], axis=1)[:, None, :]
+        self._observe(index, reset=True)
+
+    def _resistance(self) -> tuple[float, float]:
+        v = self.vehicle
+        return v.drag_a / v.mass, v.drag_c / v.mass
+
+    def _build_tracks(self, index: np.ndarray, curvature: np.ndarray, mu: np.ndarray) -> None:
+        """Approach, arc and exit for rows `index`; the arc starts at the origin along +x."""
+        cfg = self.config
+        n = len(index)
+        arc_length = np.deg2rad(cfg["arc_angle_deg"]) / np.abs(curvature)
+        lengths = np.stack([np.full(n, cfg["approach_length"]), arc_length, np.full(n, cfg["exit_length"])], axis=1)
+        kappa = np.stack([np.zeros(n), curvature, np.zeros(n)], axis=1)
+        exit_mu = mu if cfg["mu_exit"] is None else np.full(n, cfg["mu_exit"])
+        friction = np.stack([mu, mu, exit_mu], axis=1)
+        rows = build_track(lengths, kappa, friction, x0=-cfg["approach_length"])
+        for name, value in vars(rows).items():
+            getattr(self.track, name)[index] = value
+
+    def _locate(self, index: Any) -> None:
+        """Lane coordinates and speed of rows `index` from the state."""
+        st = self.state
+        track = _rows(self.track, index)
+        self.s[index], self.lateral[index], self.heading_error[index], _ = lane_coordinates(track, st.x[index], st.y[index], st.heading[index])
+        self.speed[index] = np.hypot(st.vx[index], st.vy[index])
+
+    # ---------------------------------------------------------------- step
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
+        action = np.clip(action, -1.0, 1.0)
+        # Each wheel's μmax from the segment under it (wheel arc length ≈ s + x_i), per step.
+        self.tire.mu_max[:] = mu_at(self.track, self.s[:, None] + self.geometry.wheel_x)
+        s_before, speed_before = self.s.copy(), self.speed.copy()
+        torque = action[:, :4] * self.geometry.torque_max
+        steer = action[:, 4] * self.steering.angle_max
+        sub_dt = self.dt / self.n_substeps
+        record = planar_step(self.model, self.vehicle, self.geometry, self.steering, self.state, self.tire, torque, steer, sub_dt, self.n_substeps)
+        self.last_record = record
+        self.steps += 1
+        self.prev_action = action
+        self._locate(slice(None))
+        self.trail[np.arange(self.num_envs), self.steps % TRAIL_LENGTH] = np.stack([self.state.x, self.state.y], axis=1)
+        self.eta = workload(record.fx, record.fy, self.tire.mu_max)
+        self.eta_sum += self.eta
+        self.max_lateral = np.maximum(self.max_lateral, np.abs(self.lateral))
+
+        off_road = np.abs(self.lateral) > self.half_width
+        passed = self.s >= self.arc_end
+        stopped = (self.sign < 0) & (self.speed <= self.config["stop_speed"])
+        finished = (passed | stopped) & ~off_road
+        self._end_section(finished | off_road, passed & ~stopped, s_before, speed_before)
+        self.off_road |= off_road
+        self.completed |= finished
+        terminated = finished | off_road
+        truncated = (self.steps >= self.max_steps) & ~terminated
+        self._end_section(truncated, np.zeros_like(truncated), s_before, speed_before)
+        parts = self._reward_terms(s_before, speed_before, off_road)
+        self._observe(slice(None))
+        return self.obs, sum(parts.values()), terminated, truncated, parts
+
+    def _end_section(self, rows: np.ndarray, at_arc_end: np.ndarray, s_before: np.ndarray, speed_before: np.ndarray) -> None:
+        """Record the end time, speed and arc length of rows ending now, interpolated inside
+        the last step to where s reached the arc's end or the speed the stop speed."""
+        if not rows.any():
+            return
+        ds = self.s - s_before
+        dv = speed_before - self.speed
+        to_end = np.where(ds > 1e-12, (self.arc_end - s_before) / np.where(ds > 1e-12, ds, 1.0), 1.0)
+        to_stop = np.where(dv > 1e-12, (speed_before - self.config["stop_speed"]) / np.where(dv > 1e-12, dv, 1.0), 1.0)
+        stopping = (self.sign < 0) & (self.speed <= self.config["stop_speed"])
+        fraction = np.where(at_arc_end, to_end, np.where(stopping, to_stop, 1.0))
+        fraction = np.clip(fraction, 0.0, 1.0)
+        time = (self.steps - 1 + fraction) * self.dt
+        speed = speed_before - fraction * dv
+        s = s_before + fraction * ds
+        self.end_time = np.where(rows, time, self.end_time)
+        self.end_speed = np.where(rows, speed, self.end_speed)
+        self.end_s = np.where(rows, s - self.arc_start, self.end_s)
+
+    def _reward_terms(self, s_before: np.ndarray, speed_before: np.ndarray, off_road: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-step reward components, each scaled to about 1 per episode (see the docstring)."""
+        cfg = self.config
+        arc_length = self.track.length[:, ARC]
+        cruise = self.entry_speed * self.dt
+        ds = self.s - s_before
+        # Traction: distance beyond cruising at the entry speed; braking: distance travelled.
+        progress = np.where(self.sign > 0, ds - cruise, -ds) / arc_length
+        accel = self.sign * (self.speed - speed_before) / self.entry_speed
+        time_share = cruise / arc_length
+        lateral = -time_share * (np.minimum(np.abs(self.lateral), self.half_width) / cfg["path_tolerance"]) ** 2
+        return {
+            "reward_progress": cfg["progress_weight"] * progress,
+            "reward_accel": cfg["accel_weight"] * accel,
+            "reward_lateral": cfg["lateral_weight"] * lateral,
+            "reward_off_road": -cfg["off_road_penalty"] * off_road,
+        }
+
+    def step_info(self) -> dict[str, np.ndarray]:
+        """Per-step info: the control period `dt`."""
+        return {"dt": self.dt_column.copy()}
+
+    def _observe(self, index: Any, reset: bool = False) -> None:
+        """Sensors → scaled observation rows (noise-free at reset)."""
+        st = self.state
+        vx, vy, yaw_rate = st.vx[index], st.vy[index], st.yaw_rate[index]
+        wheel, ax, ay = st.wheel_speed[index], st.ax[index], st.ay[index]
+        if not reset and any(self.noise):
+            self.streams, z = rng.normal(self.streams, 9)
+            vx, vy = vx + self.noise[0] * z[:, 0], vy + self.noise[0] * z[:, 1]
+            wheel = wheel + self.noise[0] * z[:, 2:6]
+            yaw_rate = yaw_rate + self.noise[1] * z[:, 6]
+            ax, ay = ax + self.noise[2] * z[:, 7], ay + self.noise[2] * z[:, 8]
+        _, contact_speed, slip_angle, _ = wheel_kinematics(vx, vy, yaw_rate, st.steer[index], self.geometry)
+        ahead = self.s[index][:, None] + self.preview
+        k = len(self.preview)
+        obs = self.obs
+        obs[index, 0] = vx / SPEED_SCALE
+        obs[index, 1] = vy / LATERAL_SPEED_SCALE
+        obs[index, 2] = yaw_rate / YAW_RATE_SCALE
+        obs[index, 3:7] = wheel / SPEED_SCALE
+        obs[index, 7] = st.steer[index] / self.steering.angle_max
+        obs[index, 8] = ax / G
+        obs[index, 9] = ay / G
+        obs[index, 10] = self.lateral[index] / self.half_width
+        obs[index, 11] = self.heading_error[index] / HEADING_SCALE
+        obs[index, 12 : 12 + k] = curvature_at(_rows(self.track, index), ahead) * CURVATURE_SCALE
+        obs[index, 12 + k : 16 + k] = slip_ratio(wheel, contact_speed)
+        obs[index, 16 + k : 20 + k] = slip_angle / SLIP_ANGLE_SCALE
+        obs[index, 20 + k] = self.sign[index]
+        obs[index, 21 + k :] = self.prev_action[index]
+        np.minimum(obs, self.obs_high, out=obs)
+        np.maximum(obs, -self.obs_high, out=obs)
+
+    # ---------------------------------------------------------------- metrics
+    def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
+        """Reward-independent metrics of rows `index` over the arc section (episode end)."""
+        time = np.maximum(self.end_time[index], 1e-9)
+        mean_accel = self.sign[index] * (self.end_speed[index] - self.entry_speed[index]) / time
+        per_tire = self.eta_sum[index] / np.maximum(self.steps[index], 1)[:, None]
+        oracle_accel = self.sign[index] * self.oracle["mean_long_accel"][index]
+        on_path = self.max_lateral[index] <= self.config["path_tolerance"]
+        scored = self.completed[index] & ~self.off_road[index] & on_path
+        return {
+            "mean_long_accel": mean_accel,
+            "exit_speed": self.end_speed[index].copy(),
+            "section_time": self.end_time[index].copy(),
+            "section_distance": self.end_s[index].copy(),
+            "max_lateral_error": self.max_lateral[index].copy(),
+            "mean_workload": per_tire.mean(axis=1),
+            "min_workload": per_tire.min(axis=1),
+            "off_road": self.off_road[index].astype(np.float64),
+            "completed": self.completed[index].astype(np.float64),
+            "oracle_mean_long_accel": oracle_accel,
+            "oracle_exit_speed": self.oracle["exit_speed"][index].copy(),
+            "oracle_section_time": self.oracle["section_time"][index].copy(),
+            "on_path": on_path.astype(np.float64),
+            "limit_ratio": np.where(scored, mean_accel / np.maximum(oracle_accel, 1e-9), 0.0),
+        }
+
+    def trace_signals(self) -> dict[str, np.ndarray]:
+        """True physical signals for plots: not seen by controllers."""
+        st = self.state
+        record = self.last_record
+        zeros = np.zeros((self.num_envs, 4))
+        return {
+            "time": self.steps * self.dt,
+            "arc_length": self.s - self.arc_start,
+            "lateral_offset": self.lateral.copy(),
+            "speed": self.speed.copy(),
+            "yaw_rate": st.yaw_rate.copy(),
+            "steer": st.steer.copy(),
+            "long_accel": st.ax.copy(),
+            "lat_accel": st.ay.copy(),
+            "slip": zeros if record is None else record.slip.copy(),
+            "slip_angle": zeros if record is None else record.slip_angle.copy(),
+            "workload": self.eta.copy(),
+            "motor_torque": st.motor_torque.copy(),
+        }
+
+    def render_frame(self, i: int) -> np.ndarray:
+        from envs.render_cornering import render_frame
+
+        return render_frame(self, i)
+
+
+def _rows(track: Track, index: Any) -> Track:
+    """The tracks of rows `index` (a view for a slice)."""
+    return Track(*(getattr(track, name)[index] for name in ("length", "curvature", "mu_max", "start_x", "start_y", "start_heading", "start_s")))
+
+
+def make_task(num_envs: int, kwargs: dict[str, Any]) -> CorneringTask:
+    return CorneringTask(num_envs, make_config(kwargs))
+
+
+class CorneringEnv(TaskEnv):
+    """
+    ## Description
+
+    The FPEV2-Kanon (four in-wheel motors, Fuse-thesis Tab. 2/3) in a slippery corner
+    (Fuse-thesis chapters 5–6, the cornering experiments of Fig. 39–43 and 54–60): it enters
+    an arc at V_ref = 6 m/s in steady cornering and must accelerate out of it (`traction`)
+    or brake in it (`braking`) as hard as the tires allow while holding the line. Every tire
+    already carries lateral force, so a fixed slip ratio on every wheel (the conventional
+    method) drives its combined slip past the peak (over-saturation), while the λ-Method's
+    variable slip ratio per wheel (eqs. 5-2..5-9) keeps it at its workload limit.
+
+    Physics (`envs.core.planar`, DESIGN §2.1–2.2): a planar four-wheel model (x, y, ψ, v_x,
+    v_y, r, four wheel speeds, steering angle); per wheel the slip ratio (eq. 2-15) and slip
+    angle from the wheel's contact-point velocity, combined-slip forces from `tire_model`
+    (`"lambda_method"`, `"brush"` or `"magic_formula"`, `envs.core.combined_slip`) on the
+    μmax of the track segment under the wheel, quasi-static longitudinal and lateral load
+    transfer, the wheels' rotational dynamics with the motors' lag and torque/power limits,
+    driving resistance (eq. 3-5) and an EPS steering actuator (±`steer_angle_max`, at most
+    `steer_rate_max`). Physics at `simulation_frequency` (1 kHz), control at
+    `policy_frequency` (500 Hz: slip control of a 1.24 kg m² wheel needs it).
+
+    Track (`envs.core.track`): an approach straight, the arc (radius `radius`, angle
+    `arc_angle_deg`, turning `turn`), an exit straight; μmax `mu_max` on the approach and
+    the arc, `mu_exit` after it. Its highway-env road network (`envs.highway_track`) is what
+    the frames draw.
+
+    ## Action Space
+
+    `Box(-1, 1, (5,), float32)`: the four wheel torques (FL, FR, RL, RR) as fractions of each
+    motor's torque limit (500 N m front, 530 N m rear; negative brakes), and the steering
+    angle command as a fraction of `steer_angle_max`. Values outside [−1, 1] are clipped;
+    NaN or inf raise `ValueError`.
+
+    ## Observation Space
+
+    `Box(-high, high, (26 + K,), float32)`, K = len(`preview_distances`) (5), clipped to the
+    bounds; never μmax. Measured signals carry the configured noise.
+
+    | Index | Observation | Unit | Scaling | Bound |
+    |---|---|---|---|---|
+    | 0, 1 | body velocities v_x (forward), v_y (left) | m/s | / 10, / 2 | ±5 |
+    | 2 | yaw rate r | rad/s | / 1 | ±5 |
+    | 3–6 | wheel rim speeds r_w ω (FL, FR, RL, RR) | m/s | / 10 | ±5 |
+    | 7 | steering angle δ | rad | / `steer_angle_max` | ±1 |
+    | 8, 9 | measured accelerations a_x, a_y (body frame) | m/s² | / g | ±5 |
+    | 10 | lateral offset from the lane centre (left +) | m | / (`lane_width`/2) | ±5 |
+    | 11 | heading error ψ − ψ_lane | rad | / 0.5 | ±5 |
+    | 12 … 11+K | lane curvature at `preview_distances` ahead (left +) | 1/m | × 10 m | ±5 |
+    | 12+K … 15+K | slip ratios from the measured speeds (eq. 2-15) | – | 1 | ±1 |
+    | 16+K … 19+K | slip angles from the measured velocities, yaw rate, δ | rad | / 0.2 | ±5 |
+    | 20+K | scenario direction: +1 traction, −1 braking | – | 1 | ±1 |
+    | 21+K … 25+K | previous (clipped) action | – | 1 | ±1 |
+
+    ## Rewards
+
+    Per step, with s the arc length, V the speed, V_e the entry speed and L the arc's
+    length (each term sums to about 1 over an episode):
+
+    * `reward_progress`: traction (Δs − V_e dt)/L (the distance gained over cruising at the
+      entry speed: in sum 1 − section time/cruise time); braking −Δs/L (the stopping
+      distance);
+    * `reward_accel`: ±ΔV/V_e (speed gained when accelerating, lost when braking);
+    * `reward_lateral`: −(V_e dt/L)·(e_y/`path_tolerance`)²;
+    * `reward_off_road`: −`off_road_penalty` on leaving the lane.
+
+    Each is multiplied by its weight keyword; the components are in `info`.
+
+    ## Starting State
+
+    The car at the arc's entry, at `entry_speed`, in steady cornering on the arc (the lateral
+    force and yaw-moment balance solved for the tire model with free-rolling wheels,
+    `steady_cornering`), zero motor torque; the first observation is noise-free. Radius,
+    μmax, entry speed, direction and turn side are drawn per episode from their keywords.
+
+    ## Episode End
+
+    Termination: leaving the lane (|e_y| > `lane_width`/2, `off_road`); traction: the CG
+    passes the arc's end; braking: the speed falls to `stop_speed` or the CG passes the arc's
+    end. Truncation after `duration` seconds. At the end `info["episode_metrics"]` holds,
+    over the section (entry to its end, interpolated inside the last step):
+    `mean_long_accel` (±(V_end − V_e)/section time, positive when the scenario's direction
+    is served), `exit_speed`, `section_time`, `section_distance`, `max_lateral_error`,
+    `mean_workload` and `min_workload` (each tire's mean workload η = |F|/(μmax N),
+    averaged over the four or their minimum), `off_road`, `completed`, `on_path` (max
+    lateral error ≤ `path_tolerance`), the oracle — the friction-circle limit of a point
+    mass on the arc, a_x = ±sqrt((μmax g)² − (V²/R)²) ∓ F_DR/M integrated from V_e
+    (`envs.core.cornering_limit`): `oracle_mean_long_accel`, `oracle_exit_speed`,
+    `oracle_section_time` — and `limit_ratio` = mean_long_accel / oracle_mean_long_accel for
+    completed sections driven on the path (0 otherwise). The path condition is what makes
+    the oracle a limit: a car that runs wide drives a larger radius than the oracle's, and
+    on the 30° arc 0.5 m wide is enough to beat it (measured: the fixed-slip car at 2.0
+    times the limit, 0.8 m wide). Within the 0.2 m tolerance a wider line still buys up to
+    about 8 % more speed at the cap (radius 15 → 16.6 m at most), so values slightly above 1
+    are possible.
+
+    ## Arguments
+
+    | Keyword | Default | Meaning |
+    |---|---|---|
+    | `scenario` | `"default"` | `"default"` (randomised), `"traction"`, `"braking"` (R 15 m, μmax 0.35, V_e 6 m/s, left turn) |
+    | `direction` | `"random"` | `"traction"`, `"braking"` or `"random"` per episode |
+    | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` |
+    | `vehicle`, `vehicle_params`, `drive` | `"fpev2_kanon"`, None, None | car preset, field overrides, drive layout |
+    | `radius` | (12, 20) | arc radius in m, number or (lo, hi) |
+    | `arc_angle_deg` | 30 | arc angle (the limit car reaches V = sqrt(μmax g R) at its end in `traction`) |
+    | `turn` | `"random"` | `"left"`, `"right"` or `"random"` |
+    | `mu_max` | (0.35, 0.5) | μmax of the approach and the arc |
+    | `mu_exit` | None | μmax of the exit straight (None: as the arc) |
+    | `entry_speed` | (4, 6) | V_e in m/s; V_e²/R must stay ≤ 0.95 μmax g for every draw |
+    | `lambda_p0`, `phi` | 0.16, 0.8 | tire peak slip and stiffness ratio (public tire data) |
+    | `steer_angle_max`, `steer_rate_max` | 0.35 rad, 1 rad/s | EPS range (Tab. 3) and rate [assumed] |
+    | `lane_width` | 4.0 | lane width in m (off road beyond half of it) |
+    | `path_tolerance` | 0.2 | largest lateral error of a scored section, m |
+    | `approach_length`, `exit_length` | 10, 20 | straights before and after the arc, m |
+    | `preview_distances` | (0, 2, 4, 8, 12) | curvature preview points ahead, m |
+    | `stop_speed` | 0.5 | speed that ends a braking section, m/s |
+    | `duration` | 10 | truncation time, s |
+    | `policy_frequency`, `simulation_frequency` | 500, 1000 | control and physics rates in Hz |
+    | `speed_noise_std`, `yaw_rate_noise_std`, `accel_noise_std` | 0, 0, 0 | Gaussian sensor noise (m/s, rad/s, m/s²) |
+    | `progress_weight`, `accel_weight`, `lateral_weight`, `off_road_penalty` | 1, 1, 1, 2 | reward weights |
+
+    Invalid or unknown keywords raise `ValueError` naming the key and the allowed values.
+
+    ## Rendering
+
+    `render_mode="rgb_array"` returns highway-env frames (`envs.render_cornering`): the road
+    network over friction patches shaded by μmax, the car and its path, and each tire's
+    force on its friction circle; `"human"` shows them in a pygame window at `render_fps`
+    in simulated time. Headless: `SDL_VIDEODRIVER=offscreen` (`dummy` gives black frames).
+
+    ## Vectorized environment
+
+    `gym.make_vec("chassis/Cornering-v0", num_envs=N, vectorization_mode="vector_entry_point")`
+    returns `CorneringVectorEnv`: the same batched core with N rows, same-step autoreset.
+    Sub-env i reset with seed s behaves exactly like this env reset with seed s + i.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
+    make_task = staticmethod(make_task)
+
+
+class CorneringVectorEnv(TaskVectorEnv):
+    """Native batched Cornering-v0 (see `CorneringEnv` for the task). Same-step autoreset."""
+
+    make_task = staticmethod(make_task)

@@ -1,0 +1,96 @@
+"""Cornering baselines (issue 7's reference behaviour): the λ-Method's variable slip ratio per
+wheel against the conventional fixed slip ratio, in the `traction` and `braking` corners."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agents.evaluation import rollout
+from baselines import baseline_names, make_baseline
+from envs.core.combined_slip import lambda_method_slip_for_angle
+from envs.cornering import SLIP_ANGLE_SCALE
+
+ENV_ID = "chassis/Cornering-v0"
+RESULTS: dict = {}
+
+
+def metrics(scenario: str, model: str, name: str) -> dict:
+    """One episode's metrics (the scenarios are deterministic: one row is all of them)."""
+    key = (scenario, model, name)
+    if key not in RESULTS:
+        vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", scenario=scenario, tire_model=model)
+        RESULTS[key] = {k: float(v[0]) for k, v in rollout(vec, make_baseline(ENV_ID, name, vec), seed=0).metrics.items()}
+    return RESULTS[key]
+
+
+def test_both_baselines_are_listed_and_unprivileged():
+    assert baseline_names(ENV_ID) == ["lambda_method", "conventional"]
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    for name in baseline_names(ENV_ID):
+        assert make_baseline(ENV_ID, name, vec).privileged is False
+
+
+@pytest.mark.parametrize("scenario", ["traction", "braking"])
+@pytest.mark.parametrize("model", ["lambda_method", "brush", "magic_formula"])
+def test_neither_leaves_the_lane_and_both_complete_the_section(scenario, model):
+    for name in ("conventional", "lambda_method"):
+        m = metrics(scenario, model, name)
+        assert m["off_road"] == 0.0 and m["completed"] == 1.0 and m["max_lateral_error"] < 1.0
+
+
+@pytest.mark.parametrize("model", ["lambda_method", "magic_formula"])
+def test_traction_lambda_method_holds_the_line_at_the_workload_limit(model):
+    """Accelerating out of the corner: a fixed λp0 on every wheel over-saturates the tires
+    that carry lateral force (lower min_workload), the car runs wide of the path tolerance
+    (so its section does not count: limit_ratio 0); the λ-Method holds the line."""
+    conventional = metrics("traction", model, "conventional")
+    lam = metrics("traction", model, "lambda_method")
+    assert lam["min_workload"] > conventional["min_workload"] + 0.02
+    assert lam["limit_ratio"] > conventional["limit_ratio"] + 0.3
+    assert lam["on_path"] == 1.0 and conventional["on_path"] == 0.0
+    assert lam["max_lateral_error"] < 0.5 * conventional["max_lateral_error"]
+    # Running wide buys the fixed-slip car speed: a larger radius than the oracle's.
+    assert conventional["mean_long_accel"] > conventional["oracle_mean_long_accel"]
+
+
+def test_braking_lambda_method_beats_fixed_slip_on_its_own_tire_model():
+    conventional = metrics("braking", "lambda_method", "conventional")
+    lam = metrics("braking", "lambda_method", "lambda_method")
+    assert lam["min_workload"] > conventional["min_workload"] + 0.005
+    assert lam["limit_ratio"] > conventional["limit_ratio"] + 0.004
+    assert 0.98 < lam["limit_ratio"] < 1.0
+
+
+def test_braking_on_the_magic_formula_is_a_tie():
+    """Measured, not the issue's expectation: braking from 6 m/s the slip angles fall with
+    the speed and the combined Magic Formula's peak is flat, so fixed slip and the λ-Method
+    brake alike (limit ratio 0.9903 both, min workload 0.9985 vs 0.9984)."""
+    conventional = metrics("braking", "magic_formula", "conventional")
+    lam = metrics("braking", "magic_formula", "lambda_method")
+    assert lam["limit_ratio"] == pytest.approx(conventional["limit_ratio"], abs=1e-3)
+    assert lam["min_workload"] == pytest.approx(conventional["min_workload"], abs=1e-3)
+
+
+def test_lambda_method_sets_each_wheels_slip_from_its_own_slip_angle():
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", scenario="traction")
+    lam = make_baseline(ENV_ID, "lambda_method", vec)
+    conventional = make_baseline(ENV_ID, "conventional", vec)
+    obs, _ = vec.reset(seed=0)
+    obs = obs.astype(np.float64)
+    k = 5
+    alpha = np.array([[0.02, 0.05, 0.08, 0.12], [0.0, 0.03, 0.1, 0.2]])
+    obs[:, 16 + k : 20 + k] = alpha / SLIP_ANGLE_SCALE
+    obs[1, 20 + k] = -1.0  # row 1 brakes
+    signals = lam.decode(obs)
+    expected = lambda_method_slip_for_angle(alpha, 0.16, np.array([[False], [True]]))
+    np.testing.assert_allclose(lam.slip_targets(signals), expected, rtol=1e-6)
+    np.testing.assert_allclose(conventional.slip_targets(signals), [[0.16] * 4, [-0.16] * 4])
+
+
+def test_src_reaches_its_slip_target_on_the_straight():
+    """The SRC (15 rad/s double pole) holds λp0 within 0.01 on a near-straight (R 400 m)."""
+    vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", scenario="traction", radius=400.0, arc_angle_deg=5.0, tire_model="brush")
+    controller = make_baseline(ENV_ID, "conventional", vec)
+    result = rollout(vec, controller, seed=0, record=True)
+    slip = result.traces["slip"][:, 0]  # true slip ratios (substep means) before each step
+    assert slip.shape[0] > 300 and np.all(np.abs(slip[-100:] - 0.16) < 0.01)
