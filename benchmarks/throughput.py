@@ -7,7 +7,9 @@ Traction-v0): native N = 4096 ≥ 1,000,000 env-steps/s and ≥ 50× SyncVectorE
 single env ≥ 10,000 steps/s. For MinimumTime-v0 and TireWorkload-v0 the largest batch is
 N = 1024 and the table adds the cost of generating an episode at reset (MinimumTime: the
 estimation run and oracle, batched over a pool; TireWorkload: the numerical optimum search;
-PreviewSuspension: the road). StickSlip-v0 and PreviewSuspension-v0 also use N ≤ 1024.
+PreviewSuspension: the road; Cornering: the track, the steady-cornering start and the arc's
+friction-circle limit). StickSlip-v0, PreviewSuspension-v0 and Cornering-v0 also use
+N ≤ 1024.
 Timings are wall-clock on whatever machine runs this; compare ratios.
 """
 
@@ -34,12 +36,14 @@ SIZES = {
     "chassis/TireWorkload-v0": (1, 64, 1024),
     "chassis/StickSlip-v0": (1, 64, 1024),
     "chassis/PreviewSuspension-v0": (1, 64, 1024),
+    "chassis/Cornering-v0": (1, 64, 1024),
 }
 #: What a reset generates per episode, for the envs whose episodes cost more than a draw.
 GENERATION = {
     "chassis/MinimumTime-v0": "estimation run + oracle, N=64 pool",
     "chassis/TireWorkload-v0": "oracle search (optimal slip pair), N=64",
     "chassis/PreviewSuspension-v0": "road profile (inverse FFT) and bumps, N=64",
+    "chassis/Cornering-v0": "track, steady-cornering start and arc limit, N=64",
 }
 
 

@@ -114,7 +114,7 @@ chassis/Cornering-v0:
   # 500 Hz control (slip control needs it), sections of 0.6–1.2 s (300–600 steps). Dense
   # per-step rewards (speed gained or lost, distance, lateral error): γ = 0.99 (horizon ≈
   # 100 steps = 0.2 s, the slip and yaw dynamics' time scale). Train one agent per scenario:
-  # --env-kwargs scenario:'traction' (or 'braking'). docs/results.md records the 12-minute runs.
+  # --env-kwargs scenario:'traction' (or 'braking'). docs/results.md records the 11-minute runs.
   n_envs: 32
   n_timesteps: !!float 1e6
   policy: MlpPolicy
@@ -127,4 +127,9 @@ chassis/Cornering-v0:
   learning_rate: !!float 3e-4
   clip_range: 0.2
   ent_coef: 0.0
+  # gSDE: exploration noise held for 32 steps (64 ms); independent noise per 2 ms step
+  # averages out in the wheels and the car (a first traction run without it learned to hold
+  # the line but not to accelerate: docs/results.md).
+  use_sde: true
+  sde_sample_freq: 32
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"

@@ -28,8 +28,10 @@ CURVATURE_SCALE = 10.0
 SLIP_ANGLE_SCALE = 0.2
 #: Uniform draws per reset and environment: radius, μmax, entry speed, direction, turn side.
 RESET_DRAWS = 5
-#: Time step [s] of the friction-circle limit's integration (RK4; within 1e-6 of 1e-4 s).
-ORACLE_DT = 5e-3
+#: Time step [s] of the friction-circle limit's integration (RK4; within 3e-5 of 1e-5 s).
+ORACLE_DT = 1e-2
+#: Limits kept per task, keyed by the corner (fixed scenarios solve theirs once).
+ORACLE_CACHE_SIZE = 4096
 #: The entry's lateral demand V²/R may use at most this share of μmax g (steady start).
 MAX_ENTRY_UTILIZATION = 0.95
 #: Control steps of CG positions kept for drawing the travelled path.
@@ -215,6 +217,7 @@ class CorneringTask:
         self.end_time, self.end_speed, self.end_s = zeros(), zeros(), zeros()
         self.off_road, self.completed = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
         self.oracle = {key: zeros() for key in ("exit_speed", "section_time", "mean_long_accel")}
+        self.oracle_cache: dict[tuple[float, float, float, bool], dict[str, float]] = {}
         self.last_record: Any = None
         self.trail = np.zeros((num_envs, TRAIL_LENGTH, 2))  # recent CG positions, for rendering
         self.obs = np.zeros((num_envs, observation_size(config)), dtype=np.float32)
@@ -260,12 +263,24 @@ class CorneringTask:
         self.max_lateral[index] = 0.0
         self.off_road[index], self.completed[index] = False, False
         self.end_time[index], self.end_speed[index], self.end_s[index] = 0.0, speed, 0.0
-        limit = arc_limit(speed, radius, mu, radius * np.deg2rad(cfg["arc_angle_deg"]), braking, self._resistance(), cfg["stop_speed"], ORACLE_DT)
-        for key, value in limit.items():
-            self.oracle[key][index] = value
+        self._solve_oracle(index, speed, radius, mu, braking)
         self._locate(index)
         self.trail[index] = np.stack([self.state.x[index], self.state.y[index]], axis=1)[:, None, :]
         self._observe(index, reset=True)
+
+    def _solve_oracle(self, index: np.ndarray, speed: np.ndarray, radius: np.ndarray, mu: np.ndarray, braking: np.ndarray) -> None:
+        """The friction-circle limit of the new corners, from the cache where solved before."""
+        keys = [(float(a), float(b), float(c), bool(d)) for a, b, c, d in zip(speed, radius, mu, braking)]
+        missing = sorted({key for key in keys if key not in self.oracle_cache})
+        if missing:
+            v, r, m, b = (np.array(column) for column in zip(*missing))
+            limit = arc_limit(v, r, m, r * np.deg2rad(self.config["arc_angle_deg"]), b, self._resistance(), self.config["stop_speed"], ORACLE_DT)
+            if len(self.oracle_cache) + len(missing) > ORACLE_CACHE_SIZE:
+                self.oracle_cache.clear()
+            for k, key in enumerate(missing):
+                self.oracle_cache[key] = {name: float(value[k]) for name, value in limit.items()}
+        for name in self.oracle:
+            self.oracle[name][index] = [self.oracle_cache[key][name] for key in keys]
 
     def _resistance(self) -> tuple[float, float]:
         v = self.vehicle

@@ -198,3 +198,17 @@ def test_preview_suspension_trains_and_scores_on_a_tiny_budget(tmp_path):
     assert evaluate.main(args) == 0
     scoreboard = (out / "scoreboard.md").read_text()
     assert "sac [sensing_features=True]" in scoreboard
+
+
+def test_cornering_trains_a_residual_agent_and_scores_it(tmp_path):
+    """The sixth env through the same CLI: a PPO correction over the λ-Method in the traction
+    corner, scored beside both baselines and the friction-circle limit."""
+    logs = tmp_path / "logs"
+    code = train.main(
+        ["--env", "chassis/Cornering-v0", "-n", "1024", "--n-envs", "4", "--eval-freq", "0", "--score-episodes", "2", "-f", str(logs),
+         "--env-kwargs", "scenario:'traction'", "--residual", "lambda_method"]
+    )
+    assert code == 0
+    board = (logs / "ppo" / "chassis_Cornering-v0_1" / "scoreboard" / "scoreboard.md").read_text()
+    for name in ("lambda_method", "conventional", "ppo_residual_lambda_method", "physical limit", "limit_ratio", "min_workload"):
+        assert name in board

@@ -38,6 +38,8 @@ from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
 G = 9.81
 #: Speed floor [m/s] under which slip angles are not defined (the car is nearly stopped).
 SPEED_FLOOR = 0.1
+#: Lateral and yaw acceleration residuals [m/s², rad/s²] at which the steady turn is solved.
+RESIDUAL_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -230,8 +232,9 @@ def steady_cornering(
     """The car in a steady turn of `curvature` (N,) [1/m] at CG speed `speed` (N,), wheels
     rolling freely, at the origin with its velocity along +x (heading = −sideslip).
 
-    Newton's method on (v_y, δ) with a finite-difference Jacobian: the lateral force balance
-    m a_y = m r v_x and zero yaw moment at r = V κ, loads from the steady accelerations. The
+    Newton's method on (v_y, δ) with a finite-difference Jacobian, until both residuals are
+    below RESIDUAL_TOLERANCE (about 5 iterations): the lateral force balance m a_y = m r v_x
+    and zero yaw moment at r = V κ, loads from the steady accelerations. The
     turn must lie inside the tires' lateral limit (the environments check it). Driving
     resistance and the front wheels' steered drag are not balanced: the car starts to slow
     unless the controller drives it.
@@ -251,6 +254,8 @@ def steady_cornering(
 
     for _ in range(iterations):
         f_lat, f_yaw, _ = residual(vy, steer)
+        if np.all(np.abs(f_lat) < RESIDUAL_TOLERANCE) and np.all(np.abs(f_yaw) < RESIDUAL_TOLERANCE):
+            break
         d_lat_v, d_yaw_v = (np.subtract(residual(vy + step, steer)[:2], (f_lat, f_yaw))) / step
         d_lat_s, d_yaw_s = (np.subtract(residual(vy, steer + step)[:2], (f_lat, f_yaw))) / step
         det = d_lat_v * d_yaw_s - d_lat_s * d_yaw_v
