@@ -10,11 +10,12 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
 from envs.car import draw
-from envs.config import VEHICLE_DEFAULTS, VEHICLE_VALIDATORS, Validator, build_vehicle, check_rates, choice, number, number_or_range, resolve_config
+from envs.config import VEHICLE_DEFAULTS, VEHICLE_VALIDATORS, Validator, build_vehicle, check_rates, choice, number, number_or_range, optional, resolve_config
 from envs.core import rng
 from envs.core.combined_slip import TIRE_MODELS, TireParams, workload
 from envs.core.cornering_limit import arc_limit
-from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, planar_step, steady_cornering, wheel_kinematics
+from envs.core.planar import G, PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
+from envs.core.steering import SERVOS, SteeringColumn, SteeringParams
 from envs.core.tires import slip_ratio
 from envs.core.track import Track, build_track, curvature_at, lane_coordinates, mu_at
 
@@ -44,6 +45,7 @@ METRICS = (
     "section_time",
     "section_distance",
     "max_lateral_error",
+    "rms_steer_error",
     "mean_workload",
     "min_workload",
     "off_road",
@@ -89,6 +91,7 @@ def default_config() -> dict[str, Any]:
         "phi": 0.8,
         "steer_angle_max": SteeringParams().angle_max,
         "steer_rate_max": SteeringParams().rate_max,
+        "steering_column": None,
         "lane_width": 4.0,
         "path_tolerance": 0.2,
         "approach_length": 10.0,
@@ -133,6 +136,7 @@ VALIDATORS: dict[str, Validator] = {
     "phi": number(0.2, 2.0),
     "steer_angle_max": number(0.01, 1.0),
     "steer_rate_max": number(0.01, 100.0),
+    "steering_column": optional(choice(SERVOS)),
     "lane_width": number(0.5, 50.0),
     "path_tolerance": number(0.01, 25.0),
     "approach_length": number(1.0, 200.0),
@@ -178,7 +182,6 @@ def observation_bounds(config: dict[str, Any]) -> np.ndarray:
     preview = len(config["preview_distances"])
     high = np.full(observation_size(config), 5.0, dtype=np.float32)
     high[7] = 1.0  # steering angle over its range
-    high[12 + preview + 4 : 12 + preview + 8] = 5.0  # slip angles
     high[12 + preview : 12 + preview + 4] = 1.0  # slip ratios
     high[-6:] = 1.0  # direction and previous action
     return high
@@ -192,7 +195,8 @@ class CorneringTask:
         self.config = config
         self.vehicle = build_vehicle(config)
         self.geometry = PlanarGeometry.of(self.vehicle)
-        self.steering = SteeringParams(config["steer_angle_max"], config["steer_rate_max"])
+        eps = SteeringParams(config["steer_angle_max"], config["steer_rate_max"])
+        self.steering = eps if config["steering_column"] is None else SteeringColumn(num_envs, config["steering_column"], eps)
         self.model = config["tire_model"]
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
@@ -208,12 +212,13 @@ class CorneringTask:
         self.tire = TireParams(np.ones((num_envs, 4)), np.full((num_envs, 4), config["lambda_p0"]), np.full((num_envs, 4), config["phi"]))
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
-        self.radius, self.entry_speed, self.sign = zeros(), zeros(), np.ones(num_envs)
+        self.entry_speed, self.sign = zeros(), np.ones(num_envs)
         self.s, self.lateral, self.heading_error, self.speed = zeros(), zeros(), zeros(), zeros()
         self.prev_action = np.zeros((num_envs, 5))
         self.eta_sum = np.zeros((num_envs, 4))
         self.eta = np.zeros((num_envs, 4))
         self.max_lateral = zeros()
+        self.steer_error_sum = zeros()
         self.end_time, self.end_speed, self.end_s = zeros(), zeros(), zeros()
         self.off_road, self.completed = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
         self.oracle = {key: zeros() for key in ("exit_speed", "section_time", "mean_long_accel")}
@@ -249,7 +254,7 @@ class CorneringTask:
         braking = (u[:, 3] < 0.5) if cfg["direction"] == "random" else np.full(len(index), cfg["direction"] == "braking")
         left = (u[:, 4] < 0.5) if cfg["turn"] == "random" else np.full(len(index), cfg["turn"] == "left")
         curvature = np.where(left, 1.0, -1.0) / radius
-        self.radius[index], self.entry_speed[index], self.sign[index] = radius, speed, np.where(braking, -1.0, 1.0)
+        self.entry_speed[index], self.sign[index] = speed, np.where(braking, -1.0, 1.0)
         self._build_tracks(index, curvature, mu)
         self.tire.mu_max[index] = mu[:, None]
         tire = self.tire.take(index)
@@ -261,6 +266,9 @@ class CorneringTask:
         self.eta_sum[index] = 0.0
         self.eta[index] = 0.0
         self.max_lateral[index] = 0.0
+        self.steer_error_sum[index] = 0.0
+        if isinstance(self.steering, SteeringColumn):
+            self.steering.clear(index)
         self.off_road[index], self.completed[index] = False, False
         self.end_time[index], self.end_speed[index], self.end_s[index] = 0.0, speed, 0.0
         self._solve_oracle(index, speed, radius, mu, braking)
@@ -325,6 +333,7 @@ class CorneringTask:
         self.eta = workload(record.fx, record.fy, self.tire.mu_max)
         self.eta_sum += self.eta
         self.max_lateral = np.maximum(self.max_lateral, np.abs(self.lateral))
+        self.steer_error_sum += (self.state.steer_reference - self.state.steer) ** 2
 
         off_road = np.abs(self.lateral) > self.half_width
         passed = self.s >= self.arc_end
@@ -428,6 +437,7 @@ class CorneringTask:
             "section_time": self.end_time[index].copy(),
             "section_distance": self.end_s[index].copy(),
             "max_lateral_error": self.max_lateral[index].copy(),
+            "rms_steer_error": np.sqrt(self.steer_error_sum[index] / np.maximum(self.steps[index], 1)),
             "mean_workload": per_tire.mean(axis=1),
             "min_workload": per_tire.min(axis=1),
             "off_road": self.off_road[index].astype(np.float64),
@@ -451,6 +461,7 @@ class CorneringTask:
             "speed": self.speed.copy(),
             "yaw_rate": st.yaw_rate.copy(),
             "steer": st.steer.copy(),
+            "steer_reference": st.steer_reference.copy(),
             "long_accel": st.ax.copy(),
             "lat_accel": st.ay.copy(),
             "slip": zeros if record is None else record.slip.copy(),
@@ -493,7 +504,10 @@ class CorneringEnv(TaskEnv):
     μmax of the track segment under the wheel, quasi-static longitudinal and lateral load
     transfer, the wheels' rotational dynamics with the motors' lag and torque/power limits,
     driving resistance (eq. 3-5) and an EPS steering actuator (±`steer_angle_max`, at most
-    `steer_rate_max`). Physics at `simulation_frequency` (1 kHz), control at
+    `steer_rate_max`; ideal, or with `steering_column` a steering column with LuGre
+    stick-slip friction and the tires' aligning moment, positioned by the EPS ECU's PID or
+    Jeon-2000's adaptive friction compensation, `envs.core.steering`). Physics at
+    `simulation_frequency` (1 kHz), control at
     `policy_frequency` (500 Hz: slip control of a 1.24 kg m² wheel needs it).
 
     Track (`envs.core.track`): an approach straight, the arc (radius `radius`, angle
@@ -557,6 +571,8 @@ class CorneringEnv(TaskEnv):
     over the section (entry to its end, interpolated inside the last step):
     `mean_long_accel` (±(V_end − V_e)/section time, positive when the scenario's direction
     is served), `exit_speed`, `section_time`, `section_distance`, `max_lateral_error`,
+    `rms_steer_error` (the road-wheel angle against the actuator's rate-limited reference:
+    0 for the ideal EPS),
     `mean_workload` and `min_workload` (each tire's mean workload η = |F|/(μmax N),
     averaged over the four or their minimum), `off_road`, `completed`, `on_path` (max
     lateral error ≤ `path_tolerance`), the oracle — the friction-circle limit of a point
@@ -564,11 +580,12 @@ class CorneringEnv(TaskEnv):
     (`envs.core.cornering_limit`): `oracle_mean_long_accel`, `oracle_exit_speed`,
     `oracle_section_time` — and `limit_ratio` = mean_long_accel / oracle_mean_long_accel for
     completed sections driven on the path (0 otherwise). The path condition is what makes
-    the oracle a limit: a car that runs wide drives a larger radius than the oracle's, and
-    on the 30° arc 0.5 m wide is enough to beat it (measured: the fixed-slip car at 2.0
-    times the limit, 0.8 m wide). Within the 0.2 m tolerance a wider line still buys up to
-    about 8 % more speed at the cap (radius 15 → 16.6 m at most), so values slightly above 1
-    are possible.
+    the oracle a limit: a car that runs wide drives a larger radius than the oracle's and can
+    beat it (measured in `traction` with the fixed-slip baseline: 1.1 times the limit's mean
+    acceleration 0.27 m wide on the Magic Formula tire, 1.3 times 0.55 m wide on the
+    λ-Method tire). Even inside the 0.2 m tolerance the widest circle through the band
+    (radius 15 → 16.6 m) lets a point mass reach 1.37 instead of 1.02 m/s²: a controller
+    that uses the whole band can score up to about 1.34.
 
     ## Arguments
 
@@ -586,6 +603,7 @@ class CorneringEnv(TaskEnv):
     | `entry_speed` | (4, 6) | V_e in m/s; V_e²/R must stay ≤ 0.95 μmax g for every draw |
     | `lambda_p0`, `phi` | 0.16, 0.8 | tire peak slip and stiffness ratio (public tire data) |
     | `steer_angle_max`, `steer_rate_max` | 0.35 rad, 1 rad/s | EPS range (Tab. 3) and rate [assumed] |
+    | `steering_column` | None | None (ideal EPS), `"pid"` or `"adaptive"`: a LuGre-friction column and its EPS servo |
     | `lane_width` | 4.0 | lane width in m (off road beyond half of it) |
     | `path_tolerance` | 0.2 | largest lateral error of a scored section, m |
     | `approach_length`, `exit_length` | 10, 20 | straights before and after the arc, m |

@@ -18,7 +18,8 @@ import numpy as np
 from highway_env.vehicle.kinematics import Vehicle
 
 from envs.core.combined_slip import TIRE_MODELS, TireParams
-from envs.core.planar import PlanarGeometry, PlanarState, SteeringParams, planar_step
+from envs.core.planar import PlanarGeometry, PlanarState, planar_step
+from envs.core.steering import SteeringParams
 from envs.core.presets import FPEV2_KANON, VehicleParams
 
 

@@ -87,7 +87,8 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     for lane in highway_lanes(track, 0, width):  # highway-env's lane markings over the patches
         LaneGraphics.display(lane, surface)
     road = Road(network=road_network(track, 0, width))
-    trail = task.trail[i][: min(int(task.steps[i]) + 1, task.trail.shape[1])]
+    steps, kept = int(task.steps[i]), task.trail.shape[1]
+    trail = np.roll(task.trail[i], -(steps % kept + 1), axis=0)[-min(steps + 1, kept) :]  # oldest first
     if len(trail) > 1:
         pygame.draw.lines(surface, (250, 120, 40), False, [surface.pos2pix(x, y) for x, y in trail], 2)
     car = Vehicle(road, position, float(state.heading[i]), float(task.speed[i]))

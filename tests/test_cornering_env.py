@@ -183,9 +183,41 @@ def test_integration_at_the_default_rate_matches_a_fine_reference():
                 np.testing.assert_allclose(coarse[key], fine[key], rtol=0.01)
 
 
+def steering_errors(column, amplitude=0.02):
+    """Reference − road-wheel angle [rad] under a slow 0.5 Hz steering sine on a
+    near-straight, high-μ road, where the column's stick-slip friction dominates."""
+    env = CorneringEnv(scenario="traction", steering_column=column, radius=400.0, arc_angle_deg=10.0, mu_max=1.0, duration=4.0, lane_width=20.0)
+    env.reset(seed=0)
+    state = env.unwrapped.task.state
+    errors = []
+    for k in range(2000):
+        env.step(np.array([0.0, 0.0, 0.0, 0.0, amplitude * np.sin(np.pi * k * 0.002)]))
+        errors.append(state.steer_reference[0] - state.steer[0])
+    return np.array(errors)
+
+
+def test_adaptive_friction_compensation_steers_a_stick_slip_column_better_than_pid():
+    """Jeon-2000's adaptive law as the EPS servo: on a LuGre column (F_c 3, F_s 4.5 N m) the
+    PID tracks a ±7 mrad sine with 2.7 mrad RMS error (stick-slip at each reversal), the
+    adaptive law with 1.5 mrad; the ideal actuator follows exactly."""
+    assert np.all(steering_errors(None) == 0.0)
+    pid, adaptive = (np.sqrt(np.mean(steering_errors(c) ** 2)) for c in ("pid", "adaptive"))
+    assert 1e-3 < pid and adaptive < 0.7 * pid
+
+
+def test_the_steering_column_stops_at_its_range():
+    env = CorneringEnv(scenario="traction", steering_column="pid", lane_width=50.0)
+    env.reset(seed=0)
+    state = env.unwrapped.task.state
+    for _ in range(400):
+        env.step(np.array([0.0, 0.0, 0.0, 0.0, 1.0]))
+        assert state.steer[0] <= 0.35
+    assert state.steer[0] == pytest.approx(0.35, abs=1e-3)
+
+
 def test_vector_sub_env_equals_single_env_step_by_step():
     """Sub-env i reset with seed s ≡ single env reset with seed s + i, across autoresets."""
-    kwargs = dict(duration=0.1, speed_noise_std=0.05, yaw_rate_noise_std=0.01, accel_noise_std=0.1)
+    kwargs = dict(duration=0.1, speed_noise_std=0.05, yaw_rate_noise_std=0.01, accel_noise_std=0.1, steering_column="adaptive")
     n, seed = 3, 11
     vec = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
     singles = [CorneringEnv(**kwargs) for _ in range(n)]
@@ -204,6 +236,7 @@ def test_invalid_input_is_rejected_with_a_clear_message():
         ({"simulation_frequency": 250, "policy_frequency": 250}, "simulation_frequency"),
         ({"simulation_frequency": 1200}, "simulation_frequency"),
         ({"stop_speed": 4.5}, "stop_speed"),
+        ({"steering_column": "lqr"}, "steering_column"),
         ({"friction": 3}, "unknown"),
     ):
         with pytest.raises(ValueError, match=words):
@@ -218,14 +251,16 @@ def test_invalid_input_is_rejected_with_a_clear_message():
 @given(
     model=st.sampled_from(TIRE_MODELS),
     vehicle=st.sampled_from(["fpev2_kanon", "e_runner"]),
+    column=st.sampled_from([None, "pid", "adaptive"]),
     edge=st.sampled_from(["low", "high"]),
     seed=st.integers(0, 2**31),
 )
-def test_no_nan_at_the_parameter_edges(model, vehicle, edge, seed):
+def test_no_nan_at_the_parameter_edges(model, vehicle, column, edge, seed):
     low = edge == "low"
     kwargs = dict(
         tire_model=model,
         vehicle=vehicle,
+        steering_column=column,
         radius=3.0 if low else 500.0,
         mu_max=0.05 if low else 2.0,
         entry_speed=1.0 if low else 30.0,

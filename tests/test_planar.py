@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from envs.core.combined_slip import TIRE_MODELS, TireParams, tire_forces
-from envs.core.planar import G, PlanarGeometry, PlanarState, SteeringParams, normal_loads, planar_step, single_track_yaw_gain, steady_cornering
+from envs.core.planar import G, PlanarGeometry, PlanarState, normal_loads, planar_step, single_track_yaw_gain, steady_cornering
+from envs.core.steering import SteeringParams
 from envs.core.presets import FPEV2_KANON as KANON
 
 GEOMETRY = PlanarGeometry.of(KANON)

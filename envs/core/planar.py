@@ -18,7 +18,10 @@ shared between the axles in proportion to their static loads [assumed]).
 Body: m(v̇_x − r v_y) = ΣF_x − F_drag, m(v̇_y + r v_x) = ΣF_y, I_z ṙ = Σ(x_i F_y,i − y_i F_x,i).
 Wheels: (J/r_w²) V̇_w = T/r_w − F_x,wheel with the semi-implicit update of `envs.core.wheel`
 (shared with the straight-line car and the tire rig); motor torque with the same first-order
-lag. Steering (EPS): the command is an angle in ±δ_max, followed at most at a rate δ̇_max.
+lag and the same limits |T| ≤ min(T_max, P_max/|ω|), faded near the top speed
+(`envs.core.longitudinal.motor_torque_limit`, evaluated at the step's start); undriven
+axles have no torque. Steering (EPS, `envs.core.steering`): the command is an angle in
+±δ_max, followed at most at a rate δ̇_max, ideally or through a friction-loaded column.
 Body velocities are updated semi-implicitly after the wheels; positions from the new
 velocities.
 """
@@ -32,6 +35,7 @@ import numpy as np
 from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
 from envs.core.longitudinal import SPEED_FADE, motor_torque_limit
 from envs.core.presets import VehicleParams
+from envs.core.steering import SteeringColumn, SteeringParams
 from envs.core.tires import slip_ratio_and_slope
 from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
 
@@ -42,18 +46,11 @@ SPEED_FLOOR = 0.1
 RESIDUAL_TOLERANCE = 1e-9
 
 
-@dataclass(frozen=True)
-class SteeringParams:
-    """EPS actuator: steering angle range ±angle_max [rad] and rate limit [rad/s] [assumed rate]."""
-
-    angle_max: float = 0.35
-    rate_max: float = 1.0
-
-
 @dataclass
 class PlanarState:
-    """Mutable batch state: (N,) body arrays, (N, 4) wheel arrays (FL, FR, RL, RR), and the
-    previous substep's body-frame accelerations (for the load transfer)."""
+    """Mutable batch state: (N,) body arrays, (N, 4) wheel arrays (FL, FR, RL, RR), the
+    previous substep's body-frame accelerations (for the load transfer), and the steering
+    actuator's reference, column rate and bristle state (`envs.core.steering`)."""
 
     x: np.ndarray
     y: np.ndarray
@@ -66,13 +63,17 @@ class PlanarState:
     motor_torque: np.ndarray
     ax: np.ndarray
     ay: np.ndarray
+    steer_reference: np.ndarray
+    steer_rate: np.ndarray
+    steer_bristle: np.ndarray
 
     @classmethod
     def rolling(cls, num_envs: int, speed: np.ndarray | float) -> "PlanarState":
         """Driving straight along x at `speed` [m/s] with free-rolling wheels."""
         z = np.zeros(num_envs)
         v = np.broadcast_to(np.asarray(speed, dtype=np.float64), (num_envs,)).copy()
-        return cls(z.copy(), z.copy(), z.copy(), v, z.copy(), z.copy(), z.copy(), np.repeat(v[:, None], 4, axis=1), np.zeros((num_envs, 4)), z.copy(), z.copy())
+        wheels = np.repeat(v[:, None], 4, axis=1)
+        return cls(z.copy(), z.copy(), z.copy(), v, z.copy(), z.copy(), z.copy(), wheels, np.zeros((num_envs, 4)), z.copy(), z.copy(), z.copy(), z.copy(), z.copy())
 
 
 @dataclass(frozen=True)
@@ -168,7 +169,7 @@ def planar_step(
     model: str,
     vehicle: VehicleParams,
     geometry: PlanarGeometry,
-    steering: SteeringParams,
+    steering: SteeringParams | SteeringColumn,
     state: PlanarState,
     tire: TireParams,
     torque_command: np.ndarray,
@@ -208,7 +209,7 @@ def planar_step(
         state.x = state.x + dt * (cos_h * state.vx - sin_h * state.vy)
         state.y = state.y + dt * (sin_h * state.vx + cos_h * state.vy)
         state.heading = state.heading + dt * state.yaw_rate
-        state.steer = state.steer + np.clip(steer_target - state.steer, -steering.rate_max * dt, steering.rate_max * dt)
+        steering.advance(state, steer_target, force_y[:, :2].sum(axis=1), dt)
         for total, value in zip(sums, (force_x / np.maximum(load, 1e-9), fy, load, slip, slip_angle)):
             total += value
     return PlanarRecord(*(total / n_substeps for total in sums))
@@ -254,19 +255,23 @@ def steady_cornering(
 
     for _ in range(iterations):
         f_lat, f_yaw, _ = residual(vy, steer)
-        if np.all(np.abs(f_lat) < RESIDUAL_TOLERANCE) and np.all(np.abs(f_yaw) < RESIDUAL_TOLERANCE):
+        # Rows stop on their own convergence, so a row's start does not depend on its batch.
+        active = (np.abs(f_lat) >= RESIDUAL_TOLERANCE) | (np.abs(f_yaw) >= RESIDUAL_TOLERANCE)
+        if not active.any():
             break
         d_lat_v, d_yaw_v = (np.subtract(residual(vy + step, steer)[:2], (f_lat, f_yaw))) / step
         d_lat_s, d_yaw_s = (np.subtract(residual(vy, steer + step)[:2], (f_lat, f_yaw))) / step
         det = d_lat_v * d_yaw_s - d_lat_s * d_yaw_v
         det = np.where(np.abs(det) < 1e-12, 1e-12, det)
-        vy = np.clip(vy - (f_lat * d_yaw_s - f_yaw * d_lat_s) / det, -0.5 * speed, 0.5 * speed)
-        steer = np.clip(steer - (d_lat_v * f_yaw - d_yaw_v * f_lat) / det, -0.5, 0.5)
+        new_vy = np.clip(vy - (f_lat * d_yaw_s - f_yaw * d_lat_s) / det, -0.5 * speed, 0.5 * speed)
+        new_steer = np.clip(steer - (d_lat_v * f_yaw - d_yaw_v * f_lat) / det, -0.5, 0.5)
+        vy, steer = np.where(active, new_vy, vy), np.where(active, new_steer, steer)
     _, _, ax = residual(vy, steer)
     state.ax = ax
     _, contact_speed, _, _ = wheel_kinematics(state.vx, state.vy, state.yaw_rate, state.steer, geometry)
     state.wheel_speed = contact_speed
     state.heading = -np.arctan2(state.vy, state.vx)
+    state.steer_reference = state.steer.copy()
     return state
 
 
