@@ -51,7 +51,7 @@ class Conventional:
         lateral_gain: Stanley gain k_e [1/s] (10); heading_gain: k_ψ (3); yaw_rate_gain:
             k_r [s] (0.3); feedforward_distance: d_ff [m] ahead of the CG for the curvature
             feedforward (the front axle, l_f, by default). Tuned on the `traction` scenario
-            for the tightest line (λ-Method within 0.12 m on every tire model).
+            for the tightest line (λ-Method within 0.13 m on every tire model).
     """
 
     name = "conventional"
@@ -82,9 +82,14 @@ class Conventional:
         self.half_width = 0.5 * config["lane_width"]
         self.preview = np.asarray(config["preview_distances"])
         distance = vehicle.l_front if feedforward_distance is None else float(feedforward_distance)
-        # Linear interpolation weights of the feedforward point among the preview points.
-        self.feedforward_weights = np.array([np.interp(distance, self.preview, np.eye(len(self.preview))[j]) for j in range(len(self.preview))])
+        # Linear interpolation weights of a point among the preview points: the feedforward's
+        # and the CG's (the lane curvature now, for the yaw-rate reference).
+        self.feedforward_weights = self._weights(distance)
+        self.current_weights = self._weights(0.0)
         self.integral = np.zeros((0, 4))
+
+    def _weights(self, distance: float) -> np.ndarray:
+        return np.array([np.interp(distance, self.preview, np.eye(len(self.preview))[j]) for j in range(len(self.preview))])
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
         self.integral = np.zeros((num_envs, 4))
@@ -121,7 +126,8 @@ class Conventional:
         error = signals["heading_error"] + np.arctan2(signals["vy"], np.maximum(signals["vx"], 0.1))
         front_offset = signals["lateral"] + self.vehicle.l_front * np.sin(error)
         feedback = -heading_gain * error - np.arctan(lateral_gain * front_offset / speed)
-        return self.vehicle.wheelbase * curvature + feedback + yaw_rate_gain * (speed * signals["curvature"][:, 0] - signals["yaw_rate"])
+        yaw_rate_error = speed * (signals["curvature"] @ self.current_weights) - signals["yaw_rate"]
+        return self.vehicle.wheelbase * curvature + feedback + yaw_rate_gain * yaw_rate_error
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         signals = self.decode(np.asarray(obs, dtype=np.float64))

@@ -37,8 +37,15 @@ ORACLE_CACHE_SIZE = 4096
 MAX_ENTRY_UTILIZATION = 0.95
 #: Control steps of CG positions kept for drawing the travelled path.
 TRAIL_LENGTH = 1000
-#: Track segments: approach straight, arc, exit straight.
-APPROACH, ARC, EXIT = 0, 1, 2
+#: The arc's index among the track's segments (approach straight, arc, exit straight).
+ARC = 1
+#: The friction circle must leave at least this along-path acceleration [m/s²] at the entry,
+#: after the driving resistance: below it the limit's mean acceleration (limit_ratio's
+#: denominator) approaches zero.
+MIN_ENTRY_ACCEL = 0.2
+#: The kinematic steering of the tightest arc, wheelbase/R, may use at most this share of the
+#: steering range (the steady start must be reachable).
+MAX_ENTRY_STEER = 0.8
 METRICS = (
     "mean_long_accel",
     "exit_speed",
@@ -168,6 +175,19 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
             f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, mu_max={config['mu_max']} are invalid: "
             f"the fastest entry on the tightest, most slippery arc needs V²/R = {worst:.2f} μmax g, expected at most {MAX_ENTRY_UTILIZATION}"
         )
+    vehicle = build_vehicle(config)
+    speed, radius, mu = config["entry_speed"][1], config["radius"][0], config["mu_max"][0]
+    left = np.sqrt((mu * G) ** 2 - (speed**2 / radius) ** 2) - (vehicle.drag_a + vehicle.drag_c * speed**2) / vehicle.mass
+    if left < MIN_ENTRY_ACCEL:
+        raise ValueError(
+            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, mu_max={config['mu_max']} are invalid: the fastest "
+            f"entry on the tightest, most slippery arc leaves {left:.3f} m/s² along the path after the driving resistance, expected at least {MIN_ENTRY_ACCEL}"
+        )
+    if vehicle.wheelbase / radius > MAX_ENTRY_STEER * config["steer_angle_max"]:
+        raise ValueError(
+            f"Cornering-v0: radius={config['radius']} is invalid: the {vehicle.name} needs about wheelbase/R = {vehicle.wheelbase / radius:.2f} rad of "
+            f"steering on it, more than {MAX_ENTRY_STEER} of steer_angle_max={config['steer_angle_max']}"
+        )
     if config["stop_speed"] >= config["entry_speed"][0]:
         raise ValueError(f"Cornering-v0: stop_speed={config['stop_speed']} is invalid: it must be below the entry speed {config['entry_speed']}")
     return config
@@ -267,6 +287,9 @@ class CorneringTask:
         self.eta[index] = 0.0
         self.max_lateral[index] = 0.0
         self.steer_error_sum[index] = 0.0
+        if self.last_record is not None:  # no forces yet in the new episodes' frames and traces
+            for value in vars(self.last_record).values():
+                value[index] = 0.0
         if isinstance(self.steering, SteeringColumn):
             self.steering.clear(index)
         self.off_road[index], self.completed[index] = False, False
@@ -339,7 +362,7 @@ class CorneringTask:
         passed = self.s >= self.arc_end
         stopped = (self.sign < 0) & (self.speed <= self.config["stop_speed"])
         finished = (passed | stopped) & ~off_road
-        self._end_section(finished | off_road, passed & ~stopped, s_before, speed_before)
+        self._end_section(finished | off_road, passed, s_before, speed_before)
         self.off_road |= off_road
         self.completed |= finished
         terminated = finished | off_road
@@ -359,7 +382,8 @@ class CorneringTask:
         to_end = np.where(ds > 1e-12, (self.arc_end - s_before) / np.where(ds > 1e-12, ds, 1.0), 1.0)
         to_stop = np.where(dv > 1e-12, (speed_before - self.config["stop_speed"]) / np.where(dv > 1e-12, dv, 1.0), 1.0)
         stopping = (self.sign < 0) & (self.speed <= self.config["stop_speed"])
-        fraction = np.where(at_arc_end, to_end, np.where(stopping, to_stop, 1.0))
+        # Whichever happened first inside the step: the arc's end or the stop.
+        fraction = np.where(at_arc_end & stopping, np.minimum(to_end, to_stop), np.where(at_arc_end, to_end, np.where(stopping, to_stop, 1.0)))
         fraction = np.clip(fraction, 0.0, 1.0)
         time = (self.steps - 1 + fraction) * self.dt
         speed = speed_before - fraction * dv
@@ -430,7 +454,7 @@ class CorneringTask:
         per_tire = self.eta_sum[index] / np.maximum(self.steps[index], 1)[:, None]
         oracle_accel = self.sign[index] * self.oracle["mean_long_accel"][index]
         on_path = self.max_lateral[index] <= self.config["path_tolerance"]
-        scored = self.completed[index] & ~self.off_road[index] & on_path
+        scored = self.completed[index] & on_path  # completed sections never left the lane
         return {
             "mean_long_accel": mean_accel,
             "exit_speed": self.end_speed[index].copy(),
@@ -446,7 +470,7 @@ class CorneringTask:
             "oracle_exit_speed": self.oracle["exit_speed"][index].copy(),
             "oracle_section_time": self.oracle["section_time"][index].copy(),
             "on_path": on_path.astype(np.float64),
-            "limit_ratio": np.where(scored, mean_accel / np.maximum(oracle_accel, 1e-9), 0.0),
+            "limit_ratio": np.where(scored, mean_accel / oracle_accel, 0.0),
         }
 
     def trace_signals(self) -> dict[str, np.ndarray]:
@@ -466,6 +490,7 @@ class CorneringTask:
             "lat_accel": st.ay.copy(),
             "slip": zeros if record is None else record.slip.copy(),
             "slip_angle": zeros if record is None else record.slip_angle.copy(),
+            "normal_load": zeros if record is None else record.load.copy(),
             "workload": self.eta.copy(),
             "motor_torque": st.motor_torque.copy(),
         }
@@ -576,7 +601,7 @@ class CorneringEnv(TaskEnv):
     `mean_workload` and `min_workload` (each tire's mean workload η = |F|/(μmax N),
     averaged over the four or their minimum), `off_road`, `completed`, `on_path` (max
     lateral error ≤ `path_tolerance`), the oracle — the friction-circle limit of a point
-    mass on the arc, a_x = ±sqrt((μmax g)² − (V²/R)²) ∓ F_DR/M integrated from V_e
+    mass on the arc, a_x = ±sqrt((μmax g)² − (V²/R)²) − F_DR/M integrated from V_e
     (`envs.core.cornering_limit`): `oracle_mean_long_accel`, `oracle_exit_speed`,
     `oracle_section_time` — and `limit_ratio` = mean_long_accel / oracle_mean_long_accel for
     completed sections driven on the path (0 otherwise). The path condition is what makes
@@ -595,12 +620,12 @@ class CorneringEnv(TaskEnv):
     | `direction` | `"random"` | `"traction"`, `"braking"` or `"random"` per episode |
     | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` |
     | `vehicle`, `vehicle_params`, `drive` | `"fpev2_kanon"`, None, None | car preset, field overrides, drive layout |
-    | `radius` | (12, 20) | arc radius in m, number or (lo, hi) |
+    | `radius` | (12, 20) | arc radius in m, number or (lo, hi); wheelbase/R ≤ 0.8 `steer_angle_max` |
     | `arc_angle_deg` | 30 | arc angle (the limit car reaches V = sqrt(μmax g R) at its end in `traction`) |
     | `turn` | `"random"` | `"left"`, `"right"` or `"random"` |
     | `mu_max` | (0.35, 0.5) | μmax of the approach and the arc |
     | `mu_exit` | None | μmax of the exit straight (None: as the arc) |
-    | `entry_speed` | (4, 6) | V_e in m/s; V_e²/R must stay ≤ 0.95 μmax g for every draw |
+    | `entry_speed` | (4, 6) | V_e in m/s; for every draw V_e²/R ≤ 0.95 μmax g, and the friction circle must leave ≥ 0.2 m/s² along the path after the driving resistance |
     | `lambda_p0`, `phi` | 0.16, 0.8 | tire peak slip and stiffness ratio (public tire data) |
     | `steer_angle_max`, `steer_rate_max` | 0.35 rad, 1 rad/s | EPS range (Tab. 3) and rate [assumed] |
     | `steering_column` | None | None (ideal EPS), `"pid"` or `"adaptive"`: a LuGre-friction column and its EPS servo |

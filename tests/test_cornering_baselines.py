@@ -8,7 +8,7 @@ import pytest
 from agents.evaluation import rollout
 from baselines import baseline_names, make_baseline
 from envs.core.combined_slip import lambda_method_slip_for_angle
-from envs.cornering import SLIP_ANGLE_SCALE
+from envs.core.planar import wheel_kinematics
 
 ENV_ID = "chassis/Cornering-v0"
 RESULTS: dict = {}
@@ -71,20 +71,25 @@ def test_braking_on_the_magic_formula_is_a_tie():
     assert lam["min_workload"] == pytest.approx(conventional["min_workload"], abs=1e-3)
 
 
-def test_lambda_method_sets_each_wheels_slip_from_its_own_slip_angle():
-    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", scenario="traction")
+def test_baselines_read_the_env_observation_layout_and_set_slip_per_wheel():
+    """decode() of a real observation gives the true state back (noise-free), and the
+    λ-Method's targets follow each wheel's slip angle while fixed slip gives ±λp0."""
+    vec = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", scenario="default")
     lam = make_baseline(ENV_ID, "lambda_method", vec)
     conventional = make_baseline(ENV_ID, "conventional", vec)
-    obs, _ = vec.reset(seed=0)
-    obs = obs.astype(np.float64)
-    k = 5
-    alpha = np.array([[0.02, 0.05, 0.08, 0.12], [0.0, 0.03, 0.1, 0.2]])
-    obs[:, 16 + k : 20 + k] = alpha / SLIP_ANGLE_SCALE
-    obs[1, 20 + k] = -1.0  # row 1 brakes
-    signals = lam.decode(obs)
-    expected = lambda_method_slip_for_angle(alpha, 0.16, np.array([[False], [True]]))
-    np.testing.assert_allclose(lam.slip_targets(signals), expected, rtol=1e-6)
-    np.testing.assert_allclose(conventional.slip_targets(signals), [[0.16] * 4, [-0.16] * 4])
+    obs, _ = vec.reset(seed=3)
+    for _ in range(20):
+        obs, *_ = vec.step(np.tile([0.2, 0.2, 0.2, 0.2, 0.3], (2, 1)))
+    task = vec.unwrapped.task
+    st = task.state
+    signals = lam.decode(np.asarray(obs, dtype=np.float64))
+    _, _, alpha, _ = wheel_kinematics(st.vx, st.vy, st.yaw_rate, st.steer, task.geometry)
+    for key, true in (("vx", st.vx), ("vy", st.vy), ("yaw_rate", st.yaw_rate), ("wheel_speed", st.wheel_speed), ("steer", st.steer), ("lateral", task.lateral), ("heading_error", task.heading_error), ("slip_angle", alpha)):
+        np.testing.assert_allclose(signals[key], true, rtol=1e-5, atol=1e-6)
+    np.testing.assert_array_equal(signals["sign"], task.sign)
+    braking = (task.sign < 0)[:, None]
+    np.testing.assert_allclose(lam.slip_targets(signals), lambda_method_slip_for_angle(alpha, 0.16, braking), rtol=1e-4, atol=1e-6)
+    np.testing.assert_allclose(conventional.slip_targets(signals), np.repeat(task.sign[:, None] * 0.16, 4, axis=1))
 
 
 def test_src_reaches_its_slip_target_on_the_straight():

@@ -75,10 +75,11 @@ def test_the_car_starts_in_steady_cornering_at_the_arc_entry(model):
     assert task.s[0] == pytest.approx(task.arc_start[0]) and abs(task.lateral[0]) < 1e-9
     assert task.speed[0] == pytest.approx(6.0) and task.state.yaw_rate[0] == pytest.approx(6.0 / 15.0)
     assert task.state.ay[0] == pytest.approx(6.0 * 0.4, rel=0.01)  # V²/R, body frame
-    # Free-rolling wheels, no drive: the lateral balance holds, only drag slows the car.
+    # Free-rolling wheels, no drive: the lateral balance holds, only drag slows the car. A
+    # kinematic start (δ = L/R, zero rear slip) drifts 9.5 mm in these 0.1 s, the solved one 0.1 mm.
     for _ in range(50):
         obs, *_ = env.step(np.r_[np.zeros(4), obs[7]])
-    assert abs(task.lateral[0]) < 0.01 and abs(task.state.yaw_rate[0] - task.speed[0] / 15.0) < 0.01
+    assert abs(task.lateral[0]) < 1e-3 and abs(task.state.yaw_rate[0] - task.speed[0] / 15.0) < 0.01
 
 
 def test_reward_components_and_section_metrics():
@@ -230,6 +231,8 @@ def test_invalid_input_is_rejected_with_a_clear_message():
         ({"tire_model": "pacejka"}, "tire_model"),
         ({"scenario": "drift"}, "scenario"),
         ({"radius": 1.0}, "radius"),
+        ({"radius": 5.0, "entry_speed": 2.0, "mu_max": 0.5}, "steering"),
+        ({"radius": 12.0, "entry_speed": 2.3, "mu_max": 0.05}, "along the path"),
         ({"entry_speed": 12.0}, "entry_speed"),
         ({"mu_max": (0.5, 0.3)}, "mu_max"),
         ({"preview_distances": (5.0, 1.0)}, "preview_distances"),
@@ -261,7 +264,7 @@ def test_no_nan_at_the_parameter_edges(model, vehicle, column, edge, seed):
         tire_model=model,
         vehicle=vehicle,
         steering_column=column,
-        radius=3.0 if low else 500.0,
+        radius=10.0 if low else 500.0,
         mu_max=0.05 if low else 2.0,
         entry_speed=1.0 if low else 30.0,
         arc_angle_deg=5.0 if low else 180.0,

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from envs.core.combined_slip import TIRE_MODELS, TireParams, tire_forces
-from envs.core.planar import G, PlanarGeometry, PlanarState, normal_loads, planar_step, single_track_yaw_gain, steady_cornering
+from envs.core.planar import G, PlanarGeometry, PlanarState, _cornering_residual, normal_loads, planar_step, single_track_yaw_gain, steady_cornering
 from envs.core.steering import SteeringParams
 from envs.core.presets import FPEV2_KANON as KANON
 
@@ -89,6 +89,10 @@ def test_steady_cornering_start_balances_forces_and_holds_its_turn(model):
     drag balanced and the steering held, the car keeps its yaw rate and radius."""
     speed, radius = np.array([6.0, 5.0]), np.array([15.0, -12.0])
     state = steady_cornering(model, KANON, GEOMETRY, tire(2, 0.4), speed, 1.0 / radius)
+    steady = PlanarState(*(np.copy(v) for v in vars(state).values()))
+    steady.ax, steady.ay = -steady.yaw_rate * steady.vy, steady.yaw_rate * steady.vx
+    lateral, yaw, _ = _cornering_residual(model, KANON, GEOMETRY, tire(2, 0.4), steady)
+    assert np.all(np.abs(lateral) < 1e-9) and np.all(np.abs(yaw) < 1e-9)
     assert state.yaw_rate == pytest.approx(speed / radius)
     assert state.ay == pytest.approx(state.yaw_rate * state.vx)
     assert np.hypot(state.vx, state.vy) == pytest.approx(speed)
@@ -99,6 +103,11 @@ def test_steady_cornering_start_balances_forces_and_holds_its_turn(model):
         planar_step(model, KANON, GEOMETRY, SteeringParams(), state, tire(2, 0.4), hold, steer, 1e-3, 10)
     speed_now = np.hypot(state.vx, state.vy)
     np.testing.assert_allclose(state.yaw_rate / (speed_now / radius), 1.0, atol=0.03)
+
+
+def test_a_turn_beyond_the_tires_has_no_steady_start():
+    with pytest.raises(ValueError, match="no steady turn"):
+        steady_cornering("brush", KANON, GEOMETRY, tire(1, 0.3), np.array([8.0]), np.array([1 / 15.0]))  # V²/R = 1.45 μg
 
 
 def test_motor_torque_is_power_limited_at_speed():

@@ -37,7 +37,8 @@ def arc_limit(
     """Exit speed [m/s], section time [s] and mean longitudinal acceleration [m/s²] (negative
     when braking) of the friction-circle limit on arcs (N,); `braking` (N,) bool;
     `resistance` the driving resistance per unit mass (a/M [m/s²], c/M [1/m]). The last step
-    is cut where the arc ends or the speed reaches `stop_speed` (linear interpolation)."""
+    is cut where the arc ends or, braking, the speed reaches `stop_speed` (linear
+    interpolation); a traction run only ends at the arc's end."""
     sign = np.where(braking, -1.0, 1.0)
     speed = np.asarray(entry_speed, dtype=np.float64).copy()
     distance, time = np.zeros_like(speed), np.zeros_like(speed)
@@ -52,7 +53,7 @@ def arc_limit(
         new_distance = distance + 0.5 * dt * (speed + np.maximum(new_speed, 0.0))
         # Fraction of the step at which the arc ends or the speed crosses the stop speed.
         to_end = np.where(new_distance > distance, (length - distance) / np.maximum(new_distance - distance, 1e-12), np.inf)
-        to_stop = np.where(new_speed < stop_speed, (speed - stop_speed) / np.maximum(speed - new_speed, 1e-12), np.inf)
+        to_stop = np.where(braking & (new_speed < stop_speed), (speed - stop_speed) / np.maximum(speed - new_speed, 1e-12), np.inf)
         fraction = np.minimum(to_end, to_stop)
         ends = running & (fraction <= 1.0)
         exit_speed = np.where(ends, np.maximum(speed + fraction * (new_speed - speed), 0.0), exit_speed)

@@ -156,7 +156,7 @@ def driving_resistance(vehicle: VehicleParams, vx: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PlanarRecord:
-    """Means over a step's substeps (N, 4) and end values, for sensors, rewards and metrics."""
+    """Means over a step's substeps (N, 4), for sensors, rewards, metrics and plots."""
 
     fx: np.ndarray  # wheel-frame forces per unit load
     fy: np.ndarray
@@ -228,17 +228,18 @@ def _cornering_residual(model: str, vehicle: VehicleParams, geometry: PlanarGeom
 
 
 def steady_cornering(
-    model: str, vehicle: VehicleParams, geometry: PlanarGeometry, tire: TireParams, speed: np.ndarray, curvature: np.ndarray, iterations: int = 12
+    model: str, vehicle: VehicleParams, geometry: PlanarGeometry, tire: TireParams, speed: np.ndarray, curvature: np.ndarray, iterations: int = 50
 ) -> PlanarState:
     """The car in a steady turn of `curvature` (N,) [1/m] at CG speed `speed` (N,), wheels
     rolling freely, at the origin with its velocity along +x (heading = −sideslip).
 
-    Newton's method on (v_y, δ) with a finite-difference Jacobian, until both residuals are
-    below RESIDUAL_TOLERANCE (about 5 iterations): the lateral force balance m a_y = m r v_x
+    Newton's method on (v_y, δ) with a finite-difference Jacobian and limited steps, until
+    both residuals are below RESIDUAL_TOLERANCE (about 5 iterations): the lateral force balance m a_y = m r v_x
     and zero yaw moment at r = V κ, loads from the steady accelerations. The
     turn must lie inside the tires' lateral limit (the environments check it). Driving
     resistance and the front wheels' steered drag are not balanced: the car starts to slow
-    unless the controller drives it.
+    unless the controller drives it. ValueError if a row does not converge (a turn beyond the
+    tires' lateral limit or the steering's reach).
     """
     speed = np.asarray(speed, dtype=np.float64)
     state = PlanarState.rolling(speed.shape[0], speed)
@@ -263,10 +264,16 @@ def steady_cornering(
         d_lat_s, d_yaw_s = (np.subtract(residual(vy, steer + step)[:2], (f_lat, f_yaw))) / step
         det = d_lat_v * d_yaw_s - d_lat_s * d_yaw_v
         det = np.where(np.abs(det) < 1e-12, 1e-12, det)
-        new_vy = np.clip(vy - (f_lat * d_yaw_s - f_yaw * d_lat_s) / det, -0.5 * speed, 0.5 * speed)
-        new_steer = np.clip(steer - (d_lat_v * f_yaw - d_yaw_v * f_lat) / det, -0.5, 0.5)
+        # Steps limited to 0.02 rad and 5 % of the speed: a stiff tire (small λp0) saturates
+        # within a few hundredths of a radian, where a full Newton step overshoots.
+        step_vy = np.clip((f_lat * d_yaw_s - f_yaw * d_lat_s) / det, -0.05 * speed, 0.05 * speed)
+        step_steer = np.clip((d_lat_v * f_yaw - d_yaw_v * f_lat) / det, -0.02, 0.02)
+        new_vy = np.clip(vy - step_vy, -0.5 * speed, 0.5 * speed)
+        new_steer = np.clip(steer - step_steer, -0.5, 0.5)
         vy, steer = np.where(active, new_vy, vy), np.where(active, new_steer, steer)
-    _, _, ax = residual(vy, steer)
+    f_lat, f_yaw, ax = residual(vy, steer)
+    if np.any(np.abs(f_lat) >= RESIDUAL_TOLERANCE) or np.any(np.abs(f_yaw) >= RESIDUAL_TOLERANCE):
+        raise ValueError(f"steady_cornering: no steady turn within {iterations} iterations for speed {speed}, curvature {curvature}")
     state.ax = ax
     _, contact_speed, _, _ = wheel_kinematics(state.vx, state.vy, state.yaw_rate, state.steer, geometry)
     state.wheel_speed = contact_speed

@@ -68,7 +68,8 @@ class ColumnParams:
 
 #: Servo gains for the column (E = ė + λe decays at k/J ≈ 67 1/s, e at λ = 40 1/s; the PID
 #: rule then gives K_p = 800 N m/rad, K_d = 32 N m s/rad); the adaptive law starts from
-#: nominal estimates 0.3 kg m², F_s 4 N m, F_c 2.5 N m, F_v 0.3 N m s/rad (off the truth).
+#: the nominal inertia 0.3 kg m² and friction estimates off the truth (F_s 4 N m, F_c
+#: 2.5 N m, F_v 0.3 N m s/rad against 4.5, 3 and 0.5).
 COLUMN_SERVO_GAINS = AdaptiveGains(
     k=20.0,
     lam=40.0,
