@@ -17,7 +17,7 @@ from envs.core.cornering_limit import arc_limit
 from envs.core.planar import G, PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
 from envs.core.steering import SERVOS, SteeringColumn, SteeringParams
 from envs.core.tires import slip_ratio
-from envs.core.track import Track, build_track, curvature_at, lane_coordinates, mu_at
+from envs.core.track import build_track, curvature_at, lane_coordinates, mu_at
 
 #: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
 #: [rad], curvature × length [m], slip angle [rad].
@@ -333,7 +333,7 @@ class CorneringTask:
     def _locate(self, index: Any) -> None:
         """Lane coordinates and speed of rows `index` from the state."""
         st = self.state
-        track = _rows(self.track, index)
+        track = self.track.take(index)
         self.s[index], self.lateral[index], self.heading_error[index], _ = lane_coordinates(track, st.x[index], st.y[index], st.heading[index])
         self.speed[index] = np.hypot(st.vx[index], st.vy[index])
 
@@ -438,7 +438,7 @@ class CorneringTask:
         obs[index, 9] = ay / G
         obs[index, 10] = self.lateral[index] / self.half_width
         obs[index, 11] = self.heading_error[index] / HEADING_SCALE
-        obs[index, 12 : 12 + k] = curvature_at(_rows(self.track, index), ahead) * CURVATURE_SCALE
+        obs[index, 12 : 12 + k] = curvature_at(self.track.take(index), ahead) * CURVATURE_SCALE
         obs[index, 12 + k : 16 + k] = slip_ratio(wheel, contact_speed)
         obs[index, 16 + k : 20 + k] = slip_angle / SLIP_ANGLE_SCALE
         obs[index, 20 + k] = self.sign[index]
@@ -499,11 +499,6 @@ class CorneringTask:
         from envs.render_cornering import render_frame
 
         return render_frame(self, i)
-
-
-def _rows(track: Track, index: Any) -> Track:
-    """The tracks of rows `index` (a view for a slice)."""
-    return Track(*(getattr(track, name)[index] for name in ("length", "curvature", "mu_max", "start_x", "start_y", "start_heading", "start_s")))
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> CorneringTask:

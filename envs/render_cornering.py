@@ -38,10 +38,6 @@ def _patch_colour(mu: float) -> tuple[int, int, int]:
     return tuple(int(a + t * (b - a)) for a, b in zip((90, 120, 170), (110, 110, 110)))
 
 
-def _row(track: Track, i: int) -> Track:
-    return Track(*(getattr(track, name)[i : i + 1] for name in ("length", "curvature", "mu_max", "start_x", "start_y", "start_heading", "start_s")))
-
-
 def _draw_patches(surface: WorldSurface, track: Track, width: float) -> None:
     """Each segment's lane area as a polygon shaded by its μmax."""
     for k in np.flatnonzero(track.length[0] > 0):
@@ -76,7 +72,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     """RGB frame (HEIGHT, WIDTH, 3) of sub-env i: road, friction patches, car, path, tires."""
     pygame.init()
     width = task.config["lane_width"]
-    track = _row(task.track, i)
+    track = task.track.take(slice(i, i + 1))
     surface = WorldSurface((WIDTH, HEIGHT), 0, pygame.Surface((WIDTH, HEIGHT)))
     surface.scaling = SCALING
     state = task.state

@@ -13,6 +13,7 @@ counter-clockwise from x; the lateral offset is positive to the left of the lane
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -35,6 +36,10 @@ class Track:
     @property
     def total_length(self) -> np.ndarray:
         return (self.start_s + self.length)[:, -1]
+
+    def take(self, index: Any) -> "Track":
+        """The tracks of rows `index` (views for a slice)."""
+        return Track(*(getattr(self, name)[index] for name in ("length", "curvature", "mu_max", "start_x", "start_y", "start_heading", "start_s")))
 
 
 def build_track(length: np.ndarray, curvature: np.ndarray, mu_max: np.ndarray, x0: np.ndarray | float = 0.0, y0: np.ndarray | float = 0.0, heading0: np.ndarray | float = 0.0) -> Track:
