@@ -4,8 +4,8 @@ The thesis' controller (eqs. 4-16..4-25): the minimum-time problem with |F_all| 
 has a bang-bang solution, full traction until the state meets the braking-limit curve
 V_lim(X), then full braking. "Full" force is realised by slip ratio control at +λp0 (traction)
 and −λp0 (braking), λp0 the tires' nominal peak slip, with the SRC of
-`envs.core.slip_control`. V_lim(X) is integrated backwards from (Xf, Vf) with full braking on
-the *prior* map (`envs.core.minimum_time.braking_limit_curve`): with the estimated map this
+`envs.core.control.slip_control`. V_lim(X) is integrated backwards from (Xf, Vf) with full braking on
+the *prior* map (`envs.core.limits.minimum_time.braking_limit_curve`): with the estimated map this
 is the thesis' full method, with a uniform μ = 0.5 map its "without estimation" case.
 
 Slip-switch transient allowance (eqs. 4-27, 4-28; [recovered form], the scans give only the
@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from envs.core.constants import GRAVITY
-from envs.core.minimum_time import braking_limit_curve
-from envs.core.roads import road_from_segments
-from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import wheel_speed_for_slip
+from envs.core.control.slip_control import pi_torque, src_gains
+from envs.core.limits.minimum_time import braking_limit_curve
+from envs.core.roads.surfaces import road_from_segments
+from envs.core.tires.curves import wheel_speed_for_slip
 from envs.minimum_time import DISTANCE_SCALE, SPEED_SCALE
 
 #: Points of the braking-limit curve per episode (1 cm spacing on a 40 m track).

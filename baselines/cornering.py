@@ -18,9 +18,9 @@ observation.
 
 SRC per wheel: V_w* = |V_i|/(1 − λ*) (driving) or |V_i|(1 + λ*) (braking) with |V_i| the
 wheel's contact speed from the measured body velocities, yaw rate and steering angle (the
-plant's own kinematics, `envs.core.planar.wheel_kinematics`), PI with a double pole at ω_n
+plant's own kinematics, `envs.core.vehicles.planar.wheel_kinematics`), PI with a double pole at ω_n
 (15 rad/s, the thesis' simulations) on the wheel and its quarter of the car's mass
-(`envs.core.slip_control.src_gains`).
+(`envs.core.control.slip_control.src_gains`).
 """
 
 from __future__ import annotations
@@ -29,10 +29,10 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.combined_slip import lambda_method_slip_for_angle
-from envs.core.planar import PlanarGeometry, wheel_kinematics
-from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import wheel_speed_for_slip
+from envs.core.control.slip_control import pi_torque, src_gains
+from envs.core.tires.combined_slip import lambda_method_slip_for_angle
+from envs.core.tires.curves import wheel_speed_for_slip
+from envs.core.vehicles.planar import PlanarGeometry, wheel_kinematics
 from envs.cornering import (
     CURVATURE_SCALE,
     HEADING_SCALE,

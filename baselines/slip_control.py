@@ -2,7 +2,7 @@
 
 SRC (Fuse-thesis Fig. 18, docs/design.md#slip-ratio-control): the wheel-speed reference V_w* = V/(1 − λ*) and a PI
 controller per driven axle with a double closed-loop pole at ω_n (15 rad/s, the thesis'
-simulations). The law and its pole-placement gains are `envs.core.slip_control` (shared with
+simulations). The law and its pole-placement gains are `envs.core.control.slip_control` (shared with
 the bang-bang baseline and the friction-estimation run).
 """
 
@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import wheel_speed_for_slip
+from envs.core.control.slip_control import pi_torque, src_gains
+from envs.core.tires.curves import wheel_speed_for_slip
 from envs.traction import SPEED_SCALE
 
 

@@ -1,6 +1,6 @@
 """Positioning controllers for the stick-slip plant (Jeon-2000, docs/design.md#friction-compensation): the paper's
 adaptive friction compensation, its ablation without the nonlinear term, and a PID. The
-batched laws themselves (eqs. 11–21 and the PID rule) are `envs.core.friction_compensation`;
+batched laws themselves (eqs. 11–21 and the PID rule) are `envs.core.control.friction_compensation`;
 this module turns the StickSlip-v0 observation into their physical signals.
 """
 
@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.friction_compensation import AdaptiveGains, AdaptiveLaw, PIDLaw
+from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw, PIDLaw
 from envs.stick_slip import ACCEL_SCALE, ERROR_DECADES, ERROR_UNIT, VELOCITY_DECADES, VELOCITY_UNIT, log_unscale
 
 

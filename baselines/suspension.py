@@ -7,7 +7,7 @@ and the tractor's public data (`env.vehicle`: valve map, preview distances, LiDA
 
 - `passive`: c = 1.5e4 N s/m, the passive reference (Table 10's "passive").
 - `roughness` (thesis): the road-roughness index R from the LiDAR scans (RANSAC line, RMS of
-  the residuals, accumulated along travel; `envs.core.road_sensing`) schedules c through a
+  the residuals, accumulated along travel; `envs.core.roads.sensing`) schedules c through a
   piecewise-linear table.
 - `bump_preview` (thesis): the bump detector finds a bump's crest at distance d ahead; the
   axle reaches it after t = d/V, and the damper is softened from a lead time before the bump
@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.filters import LeakyIntegrator
-from envs.core.halfcar import command_for_damping
-from envs.core.road_sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
+from envs.core.control.filters import LeakyIntegrator
+from envs.core.plants.halfcar import command_for_damping
+from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 from envs.preview_suspension import decode_observation
 
 

@@ -1,7 +1,7 @@
 """Tire workload baselines for chassis/TireWorkload-v0 (Fuse-thesis §5.1, docs/design.md#combined-slip).
 
 `lambda_method`: the thesis' optimal slip pair for the wanted force direction θ (eqs.
-5-1..5-9, `envs.core.combined_slip.optimal_slip_pair`), or for the corner's slip angle its
+5-1..5-9, `envs.core.tires.combined_slip.optimal_slip_pair`), or for the corner's slip angle its
 variable slip ratio (`lambda_method_slip_for_angle`), tracked by the slip ratio control
 (SRC, Fig. 18: PI on the wheel speed towards V_w* = V/(1 − λ*) or V(1 + λ*)) and a
 proportional steering loop on α. `fixed_slip`: the conventional method, λ* = ±λp0 whatever
@@ -9,7 +9,7 @@ the slip angle, with the λ-Method's steering. `optimal_pair` (privileged oracle
 loops tracking the tire model's numerically optimal (λ, α) from `info`.
 
 SRC gains: a double pole at ω_n on the wheel's own inertia, K_p = 2ζω_n J/r, K_i = ω_n² J/r
-(`envs.core.slip_control.pole_placement_gains`; on the rig no car mass is reflected into the
+(`envs.core.control.slip_control.pole_placement_gains`; on the rig no car mass is reflected into the
 wheel, unlike the car's SRC). ω_n = 60 rad/s stays well below the 200 rad/s motor lag and the
 500 Hz control rate.
 """
@@ -20,9 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.combined_slip import lambda_method_slip_for_angle, optimal_slip_pair
-from envs.core.slip_control import pi_torque, pole_placement_gains
-from envs.core.tires import wheel_speed_for_slip
+from envs.core.control.slip_control import pi_torque, pole_placement_gains
+from envs.core.tires.combined_slip import lambda_method_slip_for_angle, optimal_slip_pair
+from envs.core.tires.curves import wheel_speed_for_slip
 from envs.tire_workload import SPEED_SCALE
 
 

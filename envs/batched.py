@@ -166,7 +166,7 @@ class TaskEnv(_TaskOwner, gym.Env):
 
     def render(self) -> np.ndarray | None:
         if self.render_mode == "human":
-            from envs.rendering import HumanWindow
+            from envs.render.figure import HumanWindow
 
             frame = self.task.render_frame(0)
             if self._window is None:

@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 
 from envs.config import build_vehicle
-from envs.core import longitudinal as lon
 from envs.core import rng
-from envs.core.presets import VehicleParams
-from envs.core.tires import slip_ratio
-from envs.core.wheel import motor_torque_limit
+from envs.core.tires.curves import slip_ratio
+from envs.core.tires.wheel import motor_torque_limit
+from envs.core.vehicles import longitudinal as lon
+from envs.core.vehicles.presets import VehicleParams
 
 
 class LongitudinalCar:
@@ -77,9 +77,3 @@ class LongitudinalCar:
         }
 
     steps: np.ndarray  # control steps of each row's episode so far (set by the task)
-
-
-def draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
-    """Uniform draws u ∈ [0, 1) mapped to [low, high]."""
-    low, high = bounds
-    return low + (high - low) * u

@@ -219,7 +219,7 @@ def _driven(key: str, value: Any) -> Any:
 
 
 def _vehicle_field_validators() -> dict[str, Validator]:
-    from envs.core.presets import PAIR_FIELDS, VEHICLE_BOUNDS
+    from envs.core.vehicles.presets import PAIR_FIELDS, VEHICLE_BOUNDS
 
     out: dict[str, Validator] = {}
     for name, (low, high) in VEHICLE_BOUNDS.items():
@@ -239,7 +239,7 @@ VEHICLE_VALIDATORS: dict[str, Validator] = {
 
 def build_vehicle(config: Mapping[str, Any]) -> Any:
     """The VehicleParams of a validated config: preset, field overrides, drive layout."""
-    from envs.core.presets import vehicle_from_config
+    from envs.core.vehicles.presets import vehicle_from_config
 
     vehicle = vehicle_from_config(config["vehicle"], config["vehicle_params"])
     return vehicle if config["drive"] is None else vehicle.with_drive(config["drive"])

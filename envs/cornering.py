@@ -9,7 +9,6 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import draw
 from envs.config import (
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
@@ -25,14 +24,14 @@ from envs.config import (
     with_domain,
 )
 from envs.core import rng
-from envs.core.combined_slip import TIRE_MODELS, TireParams, workload
 from envs.core.constants import GRAVITY
-from envs.core.cornering_limit import arc_limit, path_acceleration
-from envs.core.planar import PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
-from envs.core.presets import VehicleParams
-from envs.core.steering import SERVOS, SteeringColumn, SteeringParams
-from envs.core.tires import slip_ratio
-from envs.core.track import build_track, curvature_at, lane_coordinates, mu_at
+from envs.core.limits.cornering import arc_limit, path_acceleration
+from envs.core.roads.track import build_track, curvature_at, lane_coordinates, mu_at
+from envs.core.tires.combined_slip import TIRE_MODELS, TireParams, workload
+from envs.core.tires.curves import slip_ratio
+from envs.core.vehicles.planar import PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
+from envs.core.vehicles.presets import VehicleParams
+from envs.core.vehicles.steering import SERVOS, SteeringColumn, SteeringParams
 
 #: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
 #: [rad], curvature × length [m], slip angle [rad].
@@ -324,9 +323,9 @@ class CorneringTask:
         cornering at the arc's entry; solve their friction-circle limits."""
         cfg = self.config
         self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
-        radius = draw(cfg["radius"], u[:, 0])
-        mu = draw(cfg["mu_max"], u[:, 1])
-        speed = draw(cfg["entry_speed"], u[:, 2])
+        radius = rng.draw(cfg["radius"], u[:, 0])
+        mu = rng.draw(cfg["mu_max"], u[:, 1])
+        speed = rng.draw(cfg["entry_speed"], u[:, 2])
         braking = (
             (u[:, 3] < 0.5) if cfg["direction"] == "random" else np.full(len(index), cfg["direction"] == "braking")
         )
@@ -575,7 +574,7 @@ class CorneringTask:
         }
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_cornering import render_frame
+        from envs.render.cornering import render_frame
 
         return render_frame(self, i)
 
@@ -596,22 +595,22 @@ class CorneringEnv(TaskEnv):
     method) drives its combined slip past the peak (over-saturation), while the λ-Method's
     variable slip ratio per wheel (eqs. 5-2..5-9) keeps it at its workload limit.
 
-    Physics (`envs.core.planar`, docs/design.md#planar-car): a planar four-wheel model (x, y, ψ, v_x,
+    Physics (`envs.core.vehicles.planar`, docs/design.md#planar-car): a planar four-wheel model (x, y, ψ, v_x,
     v_y, r, four wheel speeds, steering angle); per wheel the slip ratio (eq. 2-15) and slip
     angle from the wheel's contact-point velocity, combined-slip forces from `tire_model`
-    (`"lambda_method"`, `"brush"` or `"magic_formula"`, `envs.core.combined_slip`) on the
+    (`"lambda_method"`, `"brush"` or `"magic_formula"`, `envs.core.tires.combined_slip`) on the
     μmax of the track segment under the wheel, quasi-static longitudinal and lateral load
     transfer, the wheels' rotational dynamics with the motors' lag and torque/power limits,
     driving resistance (eq. 3-5) and an EPS steering actuator (±`steer_angle_max`, at most
     `steer_rate_max`; ideal, or with `steering_column` a steering column with LuGre
     stick-slip friction and the tires' aligning moment, positioned by the EPS ECU's PID or
-    Jeon-2000's adaptive friction compensation, `envs.core.steering`). Physics at
+    Jeon-2000's adaptive friction compensation, `envs.core.vehicles.steering`). Physics at
     `simulation_frequency` (1 kHz), control at
     `policy_frequency` (500 Hz: slip control of a 1.24 kg m² wheel needs it).
 
-    Track (`envs.core.track`): an approach straight, the arc (radius `radius`, angle
+    Track (`envs.core.roads.track`): an approach straight, the arc (radius `radius`, angle
     `arc_angle_deg`, turning `turn`), an exit straight; μmax `mu_max` on the approach and
-    the arc, `mu_exit` after it. Its highway-env road network (`envs.highway_track`) is what
+    the arc, `mu_exit` after it. Its highway-env road network (`envs.highway.track`) is what
     the frames draw.
 
     ## Action Space
@@ -676,7 +675,7 @@ class CorneringEnv(TaskEnv):
     averaged over the four or their minimum), `off_road`, `completed`, `on_path` (max
     lateral error ≤ `path_tolerance`), the oracle — the friction-circle limit of a point
     mass on the arc, a_x = ±sqrt((μmax g)² − (V²/R)²) − F_DR/M integrated from V_e
-    (`envs.core.cornering_limit`): `oracle_mean_long_accel`, `oracle_exit_speed`,
+    (`envs.core.limits.cornering`): `oracle_mean_long_accel`, `oracle_exit_speed`,
     `oracle_section_time` — and `limit_ratio` = mean_long_accel / oracle_mean_long_accel for
     completed sections driven on the path (0 otherwise). The path condition is what makes
     the oracle a limit: a car that runs wide drives a larger radius than the oracle's and can
@@ -720,7 +719,7 @@ class CorneringEnv(TaskEnv):
 
     ## Rendering
 
-    `render_mode="rgb_array"` returns highway-env frames (`envs.render_cornering`): the road
+    `render_mode="rgb_array"` returns highway-env frames (`envs.render.cornering`): the road
     network over friction patches shaded by μmax, the car and its path, and each tire's
     force on its friction circle; `"human"` shows them in a pygame window at `render_fps`
     in simulated time. Headless: `SDL_VIDEODRIVER=offscreen` (`dummy` gives black frames).

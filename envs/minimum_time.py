@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import LongitudinalCar, draw
+from envs.car import LongitudinalCar
 from envs.config import (
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
@@ -24,13 +24,13 @@ from envs.config import (
     resolve_config,
     with_domain,
 )
-from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.constants import GRAVITY
-from envs.core.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
-from envs.core.minimum_time import bang_bang_plan, braking_limit_curve
-from envs.core.roads import MU_MAX_RANGE, is_mu_max, map_mu_max, road_from_segments
-from envs.core.tires import slip_ratio
+from envs.core.control.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
+from envs.core.limits.minimum_time import bang_bang_plan, braking_limit_curve
+from envs.core.roads.surfaces import MU_MAX_RANGE, is_mu_max, map_mu_max, road_from_segments
+from envs.core.tires.curves import slip_ratio
+from envs.core.vehicles import longitudinal as lon
 
 SPEED_SCALE = 20.0  # [m/s]
 DISTANCE_SCALE = 40.0  # [m]
@@ -326,19 +326,19 @@ class MinimumTimeTask(LongitudinalCar):
         prior map (the estimation run when prior_map="estimated") and the oracle."""
         cfg = self.config
         m = u.shape[0]
-        x_final = draw(cfg["x_final"], u[:, 0])
-        v_initial = draw(cfg["v_initial"], u[:, 1])
-        v_final = draw(cfg["v_final"], u[:, 2])
-        true_default = draw(cfg["mu_default"], u[:, 3])
+        x_final = rng.draw(cfg["x_final"], u[:, 0])
+        v_initial = rng.draw(cfg["v_initial"], u[:, 1])
+        v_final = rng.draw(cfg["v_final"], u[:, 2])
+        true_default = rng.draw(cfg["mu_default"], u[:, 3])
         segments = np.zeros((m, self.n_true, 3))
         if cfg["friction_map"] is not None:
             segments[:] = np.asarray(cfg["friction_map"])
         else:
-            start = draw(cfg["patch_start"], u[:, 5])
+            start = rng.draw(cfg["patch_start"], u[:, 5])
             present = u[:, 4] < cfg["patch_probability"]
             segments[:, 0, 0] = np.where(present, start, 0.0)  # an absent patch is empty: [0, 0)
-            segments[:, 0, 1] = np.where(present, start + draw(cfg["patch_length"], u[:, 6]), 0.0)
-            segments[:, 0, 2] = np.where(present, draw(cfg["patch_mu"], u[:, 7]), 0.0)
+            segments[:, 0, 1] = np.where(present, start + rng.draw(cfg["patch_length"], u[:, 6]), 0.0)
+            segments[:, 0, 2] = np.where(present, rng.draw(cfg["patch_mu"], u[:, 7]), 0.0)
         road = road_from_segments(segments, true_default, self.lambda_p0)
         plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         # A start above the braking-limit curve cannot meet the target: start at 90 % of it.
@@ -554,7 +554,7 @@ class MinimumTimeTask(LongitudinalCar):
         return np.where(np.isfinite(self.v_cross[index]), self.v_cross[index], self.state.speed[index])
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_minimum_time import render_frame
+        from envs.render.minimum_time import render_frame
 
         return render_frame(self, i)
 
@@ -664,7 +664,7 @@ class MinimumTimeEnv(TaskEnv):
     | `friction_map` | `None` | fixed patches `[(x_start, x_end, mu_max), …]` (replaces the random patch) | non-empty, non-overlapping, −1000 ≤ x ≤ 1000 m, μmax in [0.01, 2] |
     | `patch_probability`, `patch_mu`, `patch_start`, `patch_length` | 0.7, (0.15, 0.3), (5, 30), (3, 10) | the random patch | [0, 1]; [0.05, 1.5], or a (lo, hi) pair within; [-200, 200], or a (lo, hi) pair within; [0, 200], or a (lo, hi) pair within |
     | `lambda_p0` | car's (0.16) | peak slip of the tire curves | `None` or [0.02, 0.5] |
-    | `prior_map` | `"estimated"` | `"estimated"` (estimation run, docs/design.md#friction-estimation), `"true"`, `"uniform"` (μ = `prior_mu` everywhere; also the fallback of an estimation run that trusted no sweep, e.g. under speed noise far beyond its 1 m/s floor) or an explicit map `[(x_start, x_end, mu_max), …]` over `prior_mu` (e.g. the rows of `info["prior_map"]` or of `envs.core.friction_estimation.estimate_friction_map`) | as `friction_map` for a map |
+    | `prior_map` | `"estimated"` | `"estimated"` (estimation run, docs/design.md#friction-estimation), `"true"`, `"uniform"` (μ = `prior_mu` everywhere; also the fallback of an estimation run that trusted no sweep, e.g. under speed noise far beyond its 1 m/s floor) or an explicit map `[(x_start, x_end, mu_max), …]` over `prior_mu` (e.g. the rows of `info["prior_map"]` or of `envs.core.control.friction_estimation.estimate_friction_map`) | as `friction_map` for a map |
     | `prior_mu` | 0.5 | μmax of the uniform or explicit prior elsewhere | [0.05, 1.5] |
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz | integer [10, 10000]; integer [100, 50000] |
     | `time_limit_factor` | 2.0 | truncation after this multiple of the oracle time (+1 s) | [1, 100] |

@@ -9,11 +9,10 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import draw
 from envs.config import Validator, check_memory, check_rates, choice, fields, number, number_or_range, resolve_config
 from envs.core import rng
-from envs.core.filters import LeakyIntegrator
-from envs.core.halfcar import (
+from envs.core.control.filters import LeakyIntegrator
+from envs.core.plants.halfcar import (
     TRACTOR_BOUNDS,
     TRACTOR_INTEGER_FIELDS,
     GasSpring,
@@ -33,9 +32,9 @@ from envs.core.halfcar import (
     tractor_problems,
     valve_response,
 )
-from envs.core.presets import TRACTOR_PROTO
-from envs.core.road_profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
-from envs.core.road_sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
+from envs.core.roads.profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
+from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
+from envs.core.vehicles.presets import TRACTOR_PROTO
 
 #: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
 #: G_d(n0) calibrated so that the passive tractor at 8 km/h gives Table 10's RMS body
@@ -350,7 +349,7 @@ class PreviewSuspensionTask:
             self.surface[index] = np.minimum((u[:, 0] * len(SURFACE_NAMES)).astype(np.int64), len(SURFACE_NAMES) - 1)
         else:
             self.surface[index] = SURFACE_NAMES.index(cfg["surface"])
-        self.speed[index] = draw(cfg["speed_kmh"], u[:, 1]) / 3.6
+        self.speed[index] = rng.draw(cfg["speed_kmh"], u[:, 1]) / 3.6
         g0, waviness = np.array([SURFACES[name] for name in SURFACE_NAMES])[self.surface[index]].T
         heights = random_profiles(u[:, 2 + 3 * MAX_BUMPS :], g0, waviness, ROAD_DX, ROAD_BAND)
         taper(heights, ROAD_DX, self.start, TAPER)
@@ -392,8 +391,8 @@ class PreviewSuspensionTask:
         slot = np.arange(MAX_BUMPS)[None, :]
         centers = first + stretch * (slot + 0.25 + 0.5 * u[..., 0])
         used = slot < count
-        height = np.where(used, draw(cfg["bump_height"], u[..., 1]), 0.0)
-        length = draw(cfg["bump_length"], u[..., 2])
+        height = np.where(used, rng.draw(cfg["bump_height"], u[..., 1]), 0.0)
+        length = rng.draw(cfg["bump_length"], u[..., 2])
         return centers, height, length
 
     # ---------------------------------------------------------------- step
@@ -581,7 +580,7 @@ class PreviewSuspensionTask:
         }
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_preview_suspension import render_frame
+        from envs.render.preview_suspension import render_frame
 
         return render_frame(self, i)
 
@@ -617,14 +616,14 @@ class PreviewSuspensionEnv(TaskEnv):
     of detected bumps (the `roughness`, `bump_preview` and `preview_semi_active`
     baselines); `skyhook` is the classic semi-active reference.
 
-    Physics (envs.core.halfcar, eqs. 5–7, Table 9): body heave and pitch with the rear axle
+    Physics (envs.core.plants.halfcar, eqs. 5–7, Table 9): body heave and pitch with the rear axle
     rigidly attached (a tractor has no rear suspension), front axle mass on unilateral
     tires; the front suspension is the two-cylinder gas spring (polytropic, accumulators
     precharged 15 and 50 bar, k ≈ 2.9e5 N/m at rest) with ±55 mm travel and rubber end
     stops; the valve (Table 2) maps current to damping c ∈ [5e3, 3e4] N s/m through its
     575 mA threshold, a 35 mA hysteresis and a 30 ms lag, so the damper only dissipates.
     Modes at rest: 1.41 Hz bounce, 2.09 Hz pitch, 7.0 Hz wheel hop. Roads
-    (envs.core.road_profiles): ISO 8608 profiles (w = 2) per surface, calibrated to Table
+    (envs.core.roads.profiles): ISO 8608 profiles (w = 2) per surface, calibrated to Table
     10's passive accelerations, plus cos² speed bumps; the rear tire follows the front's
     track one wheelbase later. Every episode also simulates a passive twin (c = 1.5e4 N s/m)
     on the same road, for the improvement metrics of Tables 10 and 11.
@@ -634,7 +633,7 @@ class PreviewSuspensionEnv(TaskEnv):
     `Box(-1, 1, (1,), float32)`: the valve current, −1 → 0 A, +1 → 1.5 A. Below the 575 mA
     threshold (action < −0.23) the valve is fully open (c_min); above it c rises linearly
     to c_max. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
-    `envs.core.halfcar.command_for_damping` gives the action for a wanted c.
+    `envs.core.plants.halfcar.command_for_damping` gives the action for a wanted c.
 
     ## Observation Space
 
@@ -651,7 +650,7 @@ class PreviewSuspensionEnv(TaskEnv):
     | 6 | previous (clipped) action | – | 1 | ±1 |
     | 7 | age of the latest LiDAR scan | s | / scan period (1/15 s) | ±1 |
     | 8… | latest scan: road heights at `preview_points` distances over `preview_window` ahead of the front axle, relative to the road under it, with noise | m | / 0.1 | ±5 |
-    | +0 | with `sensing_features=True`: roughness index of the scans (`envs.core.road_sensing.RoughnessIndex`, 5 m forgetting length) | m | / 0.005 | 0…5 |
+    | +0 | with `sensing_features=True`: roughness index of the scans (`envs.core.roads.sensing.RoughnessIndex`, 5 m forgetting length) | m | / 0.005 | 0…5 |
     | +1 | bump flag: a bump crest detected (`BumpDetector`) and still ahead | – | 0 or 1 | 0…1 |
     | +2 | time until that crest reaches the front axle, t = d/V (1 when none) | s | / 2, capped at 1 | 0…1 |
     | +3 | body vertical velocity above the front axle: leaky (2 s) integral of the accelerometer | m/s | / 0.2 | ±5 |
@@ -660,7 +659,7 @@ class PreviewSuspensionEnv(TaskEnv):
     start, 1 ms before the step ends); the pitch rate is the end state's. The scan is refreshed at
     `lidar_frequency` (15 Hz) and held in between. `envs.preview_suspension.decode_observation`
     returns the physical signals. The roughness index and the bump detector
-    (`envs.core.road_sensing`) are computed by the baselines from the same scans; the
+    (`envs.core.roads.sensing`) are computed by the baselines from the same scans; the
     optional sensing features give an agent the same processed signals (rows "+k" above,
     appended after the scan; the baselines do not read them).
 
@@ -714,7 +713,7 @@ class PreviewSuspensionEnv(TaskEnv):
     | `comfort_weight`, `holding_weight`, `travel_weight`, `endstop_weight` | 1, 1, 0.1, 1 | reward weights | [0, 100] |
     | `policy_frequency`, `simulation_frequency` | 50, 1000 | control and physics rates [Hz]: a whole multiple, at most 1000 substeps per control step | integer [10, 1000], integer [100, 20000] |
 
-    `tractor_params` fields (`envs.core.halfcar.TRACTOR_BOUNDS`, SI units; compact to large
+    `tractor_params` fields (`envs.core.plants.halfcar.TRACTOR_BOUNDS`, SI units; compact to large
     tractors with a suspended front axle):
 
     | Field | Default | Allowed | Field | Default | Allowed |

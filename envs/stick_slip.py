@@ -8,11 +8,10 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import draw
 from envs.config import check_rates, choice, number, number_or_range, optional, resolve_config
 from envs.core import rng
-from envs.core.friction import KarnoppParams, LuGreParams, PlantState, karnopp_step, lugre_step
-from envs.core.positioning import DURATION, LENGTH, START, paper_moves, reference
+from envs.core.plants.friction import KarnoppParams, LuGreParams, PlantState, karnopp_step, lugre_step
+from envs.core.plants.positioning import DURATION, LENGTH, START, paper_moves, reference
 
 #: Error scale of the observation and the reward: errors are seen as log10(1 + |e|/1 µm).
 ERROR_UNIT = 1e-6
@@ -212,7 +211,7 @@ class StickSlipTask:
         self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
         self.moves[index], end_time = self._draw_moves(u[:, : 4 * MAX_MOVES].reshape(-1, MAX_MOVES, 4))
         for k, key in enumerate(PARAMETER_KEYS):
-            self.params[key][index] = draw(cfg[key], u[:, 4 * MAX_MOVES + k])
+            self.params[key][index] = rng.draw(cfg[key], u[:, 4 * MAX_MOVES + k])
         self.phase[index] = 2.0 * np.pi * u[:, -1]
         self.max_steps[index] = np.maximum(np.round(end_time / self.dt).astype(np.int64), 1)
         for array in (
@@ -245,10 +244,10 @@ class StickSlipTask:
         if cfg["reference"] == "step":  # micrometres to millimetres: log-uniform
             length = np.exp(np.log(low) + (np.log(high) - np.log(low)) * u[..., 0])
         else:
-            length = draw((low, high), u[..., 0])
+            length = rng.draw((low, high), u[..., 0])
         length = length * np.where(u[..., 1] < 0.5, 1.0, -1.0)
-        duration = draw(cfg["move_duration"], u[..., 2])
-        dwell = draw(cfg["dwell_time"], u[..., 3])
+        duration = rng.draw(cfg["move_duration"], u[..., 2])
+        dwell = rng.draw(cfg["dwell_time"], u[..., 3])
         used = np.arange(MAX_MOVES) < cfg["moves"]
         ends = np.cumsum(duration + dwell, axis=1)
         starts = np.concatenate([np.zeros((n, 1)), ends[:, :-1]], axis=1)
@@ -366,7 +365,7 @@ class StickSlipTask:
         }
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_stick_slip import render_frame
+        from envs.render.stick_slip import render_frame
 
         return render_frame(self, i)
 
@@ -386,12 +385,12 @@ class StickSlipEnv(TaskEnv):
     estimates mass and friction online and adds a nonlinear term P(E) = |E|^a sgn(E) that
     enlarges the control for small errors.
 
-    Physics (envs.core.friction): LuGre with an exact bristle update driven by the new velocity
+    Physics (envs.core.plants.friction): LuGre with an exact bristle update driven by the new velocity
     (stable and accurate at the 0.1 ms physics step where explicit schemes need 3 µs; with no
     force a step never adds to ½mv² + ½σ0z² where the model itself does not), or Karnopp with
     a stick band;
     parameters from Table 1, drawn per episode from their keywords. References
-    (envs.core.positioning): cycloidal moves (sinusoidal acceleration) with dwells between.
+    (envs.core.plants.positioning): cycloidal moves (sinusoidal acceleration) with dwells between.
 
     ## Action Space
 

@@ -8,10 +8,10 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import draw
 from envs.config import check_memory, check_rates, choice, number, number_or_range, resolve_config
 from envs.core import rng
-from envs.core.combined_slip import (
+from envs.core.plants.tire_rig import RigParams, RigState, rig_step, steering_path
+from envs.core.tires.combined_slip import (
     TIRE_MODELS,
     TireParams,
     best_slip_for_angle,
@@ -20,8 +20,7 @@ from envs.core.combined_slip import (
     direction_constrained_workload,
     workload,
 )
-from envs.core.tire_rig import RigParams, RigState, rig_step, steering_path
-from envs.core.tires import slip_ratio
+from envs.core.tires.curves import slip_ratio
 
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
@@ -219,14 +218,14 @@ class TireWorkloadTask:
         """Draw new episodes for rows `index` from their own streams; solve their oracles."""
         cfg = self.config
         self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
-        self.theta[index] = np.deg2rad(draw(cfg["theta_deg"], u[:, 0]))
+        self.theta[index] = np.deg2rad(rng.draw(cfg["theta_deg"], u[:, 0]))
         self.forward[index] = (u[:, 1] < 0.5) if cfg["direction"] == "random" else cfg["direction"] == "traction"
-        self.alpha_peak[index] = draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
-        self.speed[index] = draw(cfg["speed"], u[:, 4])
-        self.load[index] = draw(cfg["normal_load"], u[:, 5])
-        self.tire.mu_max[index] = draw(cfg["mu_max"], u[:, 6])
-        self.tire.lambda_p0[index] = draw(cfg["lambda_p0"], u[:, 7])
-        self.tire.phi[index] = draw(cfg["phi"], u[:, 8])
+        self.alpha_peak[index] = rng.draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
+        self.speed[index] = rng.draw(cfg["speed"], u[:, 4])
+        self.load[index] = rng.draw(cfg["normal_load"], u[:, 5])
+        self.tire.mu_max[index] = rng.draw(cfg["mu_max"], u[:, 6])
+        self.tire.lambda_p0[index] = rng.draw(cfg["lambda_p0"], u[:, 7])
+        self.tire.phi[index] = rng.draw(cfg["phi"], u[:, 8])
 
         self.state.wheel_speed[index] = self.speed[index]  # rolling freely: λ = 0
         self.state.motor_torque[index] = 0.0
@@ -408,7 +407,7 @@ class TireWorkloadTask:
         }
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_tire_workload import render_frame
+        from envs.render.tire_workload import render_frame
 
         return render_frame(self, i)
 
@@ -430,7 +429,7 @@ class TireWorkloadEnv(TaskEnv):
     5-1..5-9, the `lambda_method` baseline); on a brush tire or a combined-slip Magic Formula
     tire the pair misses the direction, which a learned controller can correct.
 
-    Physics (envs.core.tire_rig, envs.core.combined_slip): (J/r²) dV_w/dt = T/r − N f_x(λ, α)
+    Physics (envs.core.plants.tire_rig, envs.core.tires.combined_slip): (J/r²) dV_w/dt = T/r − N f_x(λ, α)
     with a semi-implicit wheel update, a first-order motor lag (`motor_time_constant`),
     |T| ≤ `torque_max`, a rate- and range-limited steering actuator; the tire model is
     `tire_model`:

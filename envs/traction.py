@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv, box
-from envs.car import LongitudinalCar, draw
+from envs.car import LongitudinalCar
 from envs.config import (
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
@@ -24,10 +24,9 @@ from envs.config import (
     speed_window,
     with_domain,
 )
-from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.constants import GRAVITY
-from envs.core.roads import (
+from envs.core.roads.surfaces import (
     MU_MAX_RANGE,
     SLIP_PEAK,
     SURFACES,
@@ -37,7 +36,8 @@ from envs.core.roads import (
     resolve_surface,
     surface_at,
 )
-from envs.core.tires import slip_ratio
+from envs.core.tires.curves import slip_ratio
+from envs.core.vehicles import longitudinal as lon
 
 #: Speed scale of the observation [m/s]: the scenarios run between 2 and 20 m/s.
 SPEED_SCALE = 20.0
@@ -306,13 +306,13 @@ class TractionTask(LongitudinalCar):
         else:
             present = u[:, 2] < cfg["patch_probability"]
             patch_pick = np.minimum((u[:, 3] * len(self.patch_table)).astype(int), len(self.patch_table) - 1)
-            start = draw(cfg["patch_start"], u[:, 4])
+            start = rng.draw(cfg["patch_start"], u[:, 4])
             self.road.patch_start[index, 0] = start
-            self.road.patch_end[index, 0] = np.where(present, start + draw(cfg["patch_length"], u[:, 5]), start)
+            self.road.patch_end[index, 0] = np.where(present, start + rng.draw(cfg["patch_length"], u[:, 5]), start)
             self.road.patch[index, 0] = self.patch_table[patch_pick]
 
         self.road.refresh_families()
-        speed = draw(cfg["v_initial"], u[:, 1])
+        speed = rng.draw(cfg["v_initial"], u[:, 1])
         self.state.set_rolling(index, speed, self.arrays.radius)
         self.speed0[index] = speed
         self.steps[index] = 0
@@ -385,7 +385,7 @@ class TractionTask(LongitudinalCar):
         return {"dt": self.dt_column.copy(), "oracle_slip_peak": self.slip_peak.copy()}
 
     def render_frame(self, i: int) -> np.ndarray:
-        from envs.render_traction import render_frame
+        from envs.render.traction import render_frame
 
         return render_frame(self, i)
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from envs.core.combined_slip import (
+from envs.core.tires.combined_slip import (
     TIRE_MODELS,
     TireParams,
     best_slip_for_angle,
@@ -18,7 +18,7 @@ from envs.core.combined_slip import (
     tire_forces,
     workload,
 )
-from envs.core.tires import magic_formula, magic_formula_stiffness
+from envs.core.tires.curves import magic_formula, magic_formula_stiffness
 
 THETA_DEG = np.array([0.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0])
 THETA = np.deg2rad(THETA_DEG)

@@ -7,8 +7,8 @@ import pytest
 
 from agents.evaluation import rollout
 from baselines import baseline_names, make_baseline
-from envs.core.combined_slip import lambda_method_slip_for_angle
-from envs.core.planar import wheel_kinematics
+from envs.core.tires.combined_slip import lambda_method_slip_for_angle
+from envs.core.vehicles.planar import wheel_kinematics
 
 ENV_ID = "chassis/Cornering-v0"
 RESULTS: dict = {}

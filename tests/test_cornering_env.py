@@ -9,10 +9,10 @@ from hypothesis import strategies as st
 
 from agents.evaluation import rollout
 from baselines import make_baseline
-from envs.core.combined_slip import TIRE_MODELS
-from envs.core.cornering_limit import arc_limit
+from envs.core.limits.cornering import arc_limit
+from envs.core.tires.combined_slip import TIRE_MODELS
 from envs.cornering import ARC, METRICS, CorneringEnv, CorneringVectorEnv
-from envs.render_cornering import _patch_colour
+from envs.render.cornering import _patch_colour
 
 ENV_ID = "chassis/Cornering-v0"
 

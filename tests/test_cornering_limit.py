@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from envs.core.constants import GRAVITY as G
-from envs.core.cornering_limit import arc_limit
+from envs.core.limits.cornering import arc_limit
 
 
 def test_straight_line_limits_are_constant_accelerations():

@@ -285,7 +285,7 @@ def test_reset_mask_needs_a_full_reset_first():
 def test_readme_documents_every_car_field_and_the_contract():
     from pathlib import Path
 
-    from envs.core.presets import VEHICLE_BOUNDS
+    from envs.core.vehicles.presets import VEHICLE_BOUNDS
 
     readme = (Path(__file__).parent.parent / "README.md").read_text()
     missing = [field for field in (*VEHICLE_BOUNDS, "driven") if f"`{field}`" not in readme]

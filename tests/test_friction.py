@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from envs.core.friction import (
+from envs.core.plants.friction import (
     KarnoppParams,
     LuGreParams,
     PlantState,

@@ -6,12 +6,17 @@ import math
 import numpy as np
 import pytest
 
-from envs.core import longitudinal as lon
 from envs.core import rng
 from envs.core.constants import GRAVITY
-from envs.core.friction_estimation import EstimationSettings, dfo_update, estimate_friction_map, estimated_normal_loads
-from envs.core.presets import FPEV2_KANON
-from envs.core.roads import map_mu_max, road_from_segments
+from envs.core.control.friction_estimation import (
+    EstimationSettings,
+    dfo_update,
+    estimate_friction_map,
+    estimated_normal_loads,
+)
+from envs.core.roads.surfaces import map_mu_max, road_from_segments
+from envs.core.vehicles import longitudinal as lon
+from envs.core.vehicles.presets import FPEV2_KANON
 
 J, R, CUTOFF, DT = 1.24, 0.302, 100.0, 0.0001
 

@@ -8,7 +8,7 @@ from dataclasses import fields, replace
 import numpy as np
 import pytest
 
-from envs.core.halfcar import (
+from envs.core.plants.halfcar import (
     TRACTOR_BOUNDS,
     HalfCarState,
     TractorParams,

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from highway_env.road.road import Road
 
-from envs.core.track import build_track
-from envs.highway_track import road_network
-from envs.highway_vehicle import CombinedSlipVehicle
+from envs.core.roads.track import build_track
+from envs.highway.track import road_network
+from envs.highway.vehicle import CombinedSlipVehicle
 
 TRACK = build_track(np.array([[40.0, 15.0 * np.pi / 2]]), np.array([[0.0, 1 / 15.0]]), np.array([[1.0, 1.0]]))
 

@@ -108,14 +108,14 @@ def test_the_reader_sees_lazy_type_only_and_relative_imports(tmp_path):
     source = tmp_path / "mod.py"
     source.write_text(
         "from typing import TYPE_CHECKING\n"
-        "if TYPE_CHECKING:\n    from envs.core.planar import PlanarState\n"
-        "def f():\n    import envs.render_traction\n    from . import rng\n"
+        "if TYPE_CHECKING:\n    from envs.core.vehicles.planar import PlanarState\n"
+        "def f():\n    import envs.render.traction\n    from . import rng\n"
     )
     names = imported_names("envs.core.mod", source)
-    assert {"envs.core.planar", "envs.render_traction", "envs.core", "envs.core.rng"} <= names
-    assert "envs.render_traction" in GRAPH["envs.traction"]  # imported inside render_frame
-    assert "envs.core.longitudinal" in GRAPH["envs.core.planar"]
-    assert {"envs", "envs.core", "envs.core.planar", "baselines", "agents"} <= set(MODULES)
+    assert {"envs.core.vehicles.planar", "envs.render.traction", "envs.core", "envs.core.rng"} <= names
+    assert "envs.render.traction" in GRAPH["envs.traction"]  # imported inside render_frame
+    assert "envs.core.vehicles.longitudinal" in GRAPH["envs.core.vehicles.planar"]
+    assert {"envs", "envs.core", "envs.core.vehicles.planar", "baselines", "agents"} <= set(MODULES)
 
 
 def test_find_cycles_reports_a_cycle_and_only_a_cycle():

@@ -6,10 +6,10 @@ import pytest
 
 from agents.evaluation import rollout
 from baselines.slip_control import FullThrottle, SlipRatioControl
-from envs.core import longitudinal as lon
-from envs.core.presets import E_RUNNER, FPEV2_KANON
-from envs.core.roads import SURFACES, RoadBatch
-from envs.core.wheel import motor_torque_limit
+from envs.core.roads.surfaces import SURFACES, RoadBatch
+from envs.core.tires.wheel import motor_torque_limit
+from envs.core.vehicles import longitudinal as lon
+from envs.core.vehicles.presets import E_RUNNER, FPEV2_KANON
 from envs.traction import ORACLE_DT
 
 KANON = lon.VehicleArrays.from_params(FPEV2_KANON)

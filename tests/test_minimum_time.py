@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from envs.core.minimum_time import arrival_speed, bang_bang_plan
-from envs.core.presets import FPEV2_KANON
-from envs.core.roads import RoadBatch, magic_formula_surface
+from envs.core.limits.minimum_time import arrival_speed, bang_bang_plan
+from envs.core.roads.surfaces import RoadBatch, magic_formula_surface
+from envs.core.vehicles.presets import FPEV2_KANON
 
 
 def make_road(maps):

@@ -102,7 +102,7 @@ def test_estimated_prior_comes_from_the_estimation_run():
     _, info = env.reset(seed=0)
     prior = info["prior_map"]
     centres = np.array([22.0, 10.0])
-    from envs.core.roads import map_mu_max
+    from envs.core.roads.surfaces import map_mu_max
 
     mu = map_mu_max(prior[None], np.array([info["prior_mu_default"]]), centres[None, :])[0]
     np.testing.assert_allclose(mu, [0.2, 0.5], atol=0.05)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from envs.core.combined_slip import TIRE_MODELS, TireParams, tire_forces
 from envs.core.constants import GRAVITY as G
-from envs.core.planar import (
+from envs.core.tires.combined_slip import TIRE_MODELS, TireParams, tire_forces
+from envs.core.vehicles.planar import (
     PlanarGeometry,
     PlanarState,
     _cornering_residual,
@@ -17,8 +17,8 @@ from envs.core.planar import (
     single_track_yaw_gain,
     steady_cornering,
 )
-from envs.core.presets import FPEV2_KANON as KANON
-from envs.core.steering import SteeringParams
+from envs.core.vehicles.presets import FPEV2_KANON as KANON
+from envs.core.vehicles.steering import SteeringParams
 
 GEOMETRY = PlanarGeometry.of(KANON)
 

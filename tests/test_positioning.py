@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from envs.core.positioning import paper_moves, reference
+from envs.core.plants.positioning import paper_moves, reference
 
 
 def test_paper_reference_is_eq_36():

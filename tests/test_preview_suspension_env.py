@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from agents.evaluation import rollout
 from baselines.suspension import Passive
-from envs.core.halfcar import command_for_damping
+from envs.core.plants.halfcar import command_for_damping
 from envs.preview_suspension import (
     METRIC_NAMES,
     SURFACE_NAMES,
@@ -66,7 +66,7 @@ def test_rear_wheel_follows_the_front_track_a_wheelbase_later():
     env = PreviewSuspensionEnv(surface="pebble")
     env.reset(seed=0)
     task = env.unwrapped.task
-    from envs.core.road_profiles import profile_at
+    from envs.core.roads.profiles import profile_at
     from envs.preview_suspension import ROAD_DX
 
     t = np.array([[3.0]])
@@ -88,7 +88,7 @@ def test_observation_decodes_to_the_physical_signals():
     assert signals["previous_action"][0] == pytest.approx(0.3)
     assert 0.0 <= signals["scan_age"][0] < task.scan_period
     x_scan = task.front_position(np.array([0]), np.array([37 * task.dt - signals["scan_age"][0]]))
-    from envs.core.road_profiles import preview_scan
+    from envs.core.roads.profiles import preview_scan
     from envs.preview_suspension import ROAD_DX
 
     np.testing.assert_allclose(
@@ -100,7 +100,7 @@ def test_sensing_features_announce_each_bump_and_integrate_the_accelerometer():
     """With sensing_features the bump flag rises before every bump and the time to its crest
     counts down to the crest's passage under the front axle; the velocity feature is the
     leaky integral of the observed accelerometer (what the skyhook baseline computes)."""
-    from envs.core.filters import LeakyIntegrator
+    from envs.core.control.filters import LeakyIntegrator
     from envs.preview_suspension import (
         ACCEL_SCALE,
         BODY_VELOCITY_SCALE,

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from envs.core import rng
-from envs.core.road_profiles import (
+from envs.core.roads.profiles import (
     ISO_CLASSES,
     add_bumps,
     bump_spans,

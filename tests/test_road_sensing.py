@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from envs.core.road_sensing import BumpDetector, accumulate_roughness, moving_average, ransac_line, scan_roughness
+from envs.core.roads.sensing import BumpDetector, accumulate_roughness, moving_average, ransac_line, scan_roughness
 from tools.bump_detection import detection_run
 
 DISTANCES = np.linspace(0.5, 5.0, 32)

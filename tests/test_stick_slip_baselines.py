@@ -7,7 +7,7 @@ import pytest
 
 from agents.evaluation import rollout
 from baselines import make_baseline
-from envs.core.friction_compensation import AdaptiveGains, AdaptiveLaw
+from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw
 
 ENV_ID = "chassis/StickSlip-v0"
 DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]

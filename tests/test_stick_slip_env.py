@@ -102,8 +102,8 @@ def test_no_nan_at_the_parameter_edges(model, edge, seed):
 def explicit_paper_run(control_dt: float = 1e-3, dt: float = 1e-6) -> float:
     """RMS tracking error [µm] of the PID on eq. 36, the LuGre plant integrated by explicit
     Euler at 1 µs (pure Python floats), errors sampled at the control instants like the env."""
-    from envs.core.friction_compensation import PIDLaw
-    from envs.core.positioning import paper_moves, reference
+    from envs.core.control.friction_compensation import PIDLaw
+    from envs.core.plants.positioning import paper_moves, reference
 
     law, moves = PIDLaw(), paper_moves()[None]
     law.reset(1)

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from agents.evaluation import rollout
 from baselines import make_baseline
-from envs.core.combined_slip import TIRE_MODELS, best_slip_for_angle
+from envs.core.tires.combined_slip import TIRE_MODELS, best_slip_for_angle
 from envs.tire_workload import METRICS, TireWorkloadEnv, TireWorkloadVectorEnv
 
 ENV_ID = "chassis/TireWorkload-v0"

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from envs.core.roads import SURFACES, friction_coefficient, magic_formula_surface
-from envs.core.tires import (
+from envs.core.roads.surfaces import SURFACES, friction_coefficient, magic_formula_surface
+from envs.core.tires.curves import (
     burckhardt,
     burckhardt_peak,
     magic_formula,

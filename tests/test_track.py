@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from envs.core.track import build_track, curvature_at, lane_coordinates, mu_at, segment_point
-from envs.highway_track import highway_lanes, road_network
+from envs.core.roads.track import build_track, curvature_at, lane_coordinates, mu_at, segment_point
+from envs.highway.track import highway_lanes, road_network
 
 #: A straight, a left arc of 90° (R = 15 m), a straight, a right arc of 180° (R = 10 m).
 LENGTHS = np.array([[20.0, 15.0 * np.pi / 2, 10.0, 10.0 * np.pi]])
@@ -26,7 +26,7 @@ def test_segments_chain_end_to_start():
 
 def test_lane_coordinates_equal_highway_env_local_coordinates():
     """Points scattered over each of highway-env's lanes (built from our track by
-    envs.highway_track) get our arc length and lateral offset equal to its local_coordinates."""
+    envs.highway.track) get our arc length and lateral offset equal to its local_coordinates."""
     track = build_track(LENGTHS, CURVATURES, MUS)
     lanes = highway_lanes(track)
     assert len(road_network(track).lanes_list()) == len(lanes) == 4

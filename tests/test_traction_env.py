@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from envs.core.roads import SURFACES
+from envs.core.roads.surfaces import SURFACES
 from envs.traction import METRICS, TractionEnv, TractionVectorEnv
 
 ENV_ID = "chassis/Traction-v0"

@@ -20,7 +20,7 @@ import gymnasium as gym
 import numpy as np
 
 import envs  # noqa: F401  (registers the environments)
-from envs.core.road_sensing import BumpDetector
+from envs.core.roads.sensing import BumpDetector
 
 ENV_ID = "chassis/PreviewSuspension-v0"
 #: Road driven per episode [m]: room for the scenario's 3 bumps at any speed.

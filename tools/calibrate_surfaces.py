@@ -23,7 +23,7 @@ import envs  # noqa: F401  (registers the environments)
 import envs.preview_suspension as suspension
 from agents.evaluation import rollout
 from baselines.suspension import Passive
-from envs.core.road_profiles import ISO_CLASSES
+from envs.core.roads.profiles import ISO_CLASSES
 
 #: Lee-thesis Table 10, passive RMS body acceleration [m/s²].
 TABLE10_PASSIVE = {"pave": 0.03415, "bush": 0.04606, "offroad": 0.12386, "grass": 0.19148, "pebble": 0.32429}

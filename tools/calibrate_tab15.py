@@ -20,8 +20,8 @@ import numpy as np
 import envs  # noqa: F401  (registers the environments)
 from agents.evaluation import rollout
 from baselines.slip_control import FullThrottle, SlipRatioControl
-from envs.core.presets import E_RUNNER_TRACK
-from envs.core.roads import Surface, burckhardt_surface
+from envs.core.roads.surfaces import Surface, burckhardt_surface
+from envs.core.vehicles.presets import E_RUNNER_TRACK
 
 SLIP_TARGETS = (0.02, 0.04, 0.06, 0.10)
 MEASURED = {"full_throttle": 3.32, 0.02: 3.18, 0.04: 3.73, 0.06: 3.75, 0.10: 3.88}

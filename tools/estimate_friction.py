@@ -6,7 +6,7 @@ Prints each slip sweep's segment (x_start, x_end, μ̂max) against the true μma
 error one ΔX = 3 m away from the patch edges (the ±0.05 criterion of
 docs/design.md#reference-numbers) and, with --plot,
 draws μ̂(t) over the front wheels' position with the true and the estimated map (thesis
-Fig. 27–29 style). Method: docs/design.md#friction-estimation, `envs/core/friction_estimation.py`.
+Fig. 27–29 style). Method: docs/design.md#friction-estimation, `envs/core/control/friction_estimation.py`.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from envs.config import build_vehicle  # noqa: E402
-from envs.core.friction_estimation import EstimationSettings, estimate_friction_map  # noqa: E402
-from envs.core.roads import map_mu_max, road_from_segments  # noqa: E402
+from envs.core.control.friction_estimation import EstimationSettings, estimate_friction_map  # noqa: E402
+from envs.core.roads.surfaces import map_mu_max, road_from_segments  # noqa: E402
 from envs.minimum_time import ESTIMATION_MARGIN, make_config  # noqa: E402
 
 

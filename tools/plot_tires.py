@@ -6,7 +6,7 @@ Panels: (a) the λ-Method's optimal slip angle α(θ) and slip ratio λ(θ) for 
 (eqs. 5-1..5-9, Fig. 37/38); (b) the direction error and (c) the workload η of those pairs on
 each tire model (Fig. 44: the brush model misses the direction); (d) the friction force of
 each model over λ at several slip angles (η(λ) at fixed α, Fig. 10). Method:
-`envs/core/combined_slip.py`, docs/design.md#combined-slip.
+`envs/core/tires/combined_slip.py`, docs/design.md#combined-slip.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from envs.core.combined_slip import (  # noqa: E402
+from envs.core.tires.combined_slip import (  # noqa: E402
     TIRE_MODELS,
     TireParams,
     coasting_direction,

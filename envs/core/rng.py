@@ -45,3 +45,9 @@ def normal(states: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
     angle = 2.0 * np.pi * u[:, pairs:]
     z = np.concatenate([radius * np.cos(angle), radius * np.sin(angle)], axis=1)
     return states, z[:, :count]
+
+
+def draw(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
+    """Uniform draws u ∈ [0, 1) mapped to [low, high] (a scenario keyword's (lo, hi) range)."""
+    low, high = bounds
+    return low + (high - low) * u

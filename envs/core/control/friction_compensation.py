@@ -1,7 +1,7 @@
 """Friction-compensating position servo laws (Jeon-2000, docs/design.md#friction-compensation), on physical signals,
 batched over N plants, one step of the control period dt per `control` call. They serve the
 stick-slip positioning baselines (`baselines.stick_slip`) and the EPS steering column of the
-cornering environment (`envs.core.steering`).
+cornering environment (`envs.core.vehicles.steering`).
 
 Adaptive law (eqs. 11–21), e = x_d − x, E = ė + λe:
 

@@ -14,7 +14,7 @@ Equations (per wheel j):
     T: first-order lag τ towards the command, |T| ≤ T_max, |T ω| ≤ P_max, fading to 0 motoring
     torque over the last 5 % below the motor's maximum speed.
 
-Integration: the wheel and motor updates of `envs.core.wheel` (semi-implicit wheel, exact motor
+Integration: the wheel and motor updates of `envs.core.tires.wheel` (semi-implicit wheel, exact motor
 lag), accurate at the default 2 ms step against a 0.04 ms reference (tests/test_longitudinal.py).
 The load transfer's algebraic loop (N depends on F_all, which depends on N) is solved in closed
 form each substep.
@@ -27,10 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from envs.core.constants import GRAVITY
-from envs.core.presets import VehicleParams
-from envs.core.roads import MU_MAX, SLIP_PEAK, RoadBatch, friction_coefficient, surface_at
-from envs.core.tires import slip_ratio_and_slope
-from envs.core.wheel import fade_gain, implicit_wheel_change, lag_factors, lagged_torque, motor_torque_limit
+from envs.core.roads.surfaces import MU_MAX, SLIP_PEAK, RoadBatch, friction_coefficient, surface_at
+from envs.core.tires.curves import slip_ratio_and_slope
+from envs.core.tires.wheel import fade_gain, implicit_wheel_change, lag_factors, lagged_torque, motor_torque_limit
+from envs.core.vehicles.presets import VehicleParams
 
 WHEELS_PER_AXLE = 2.0
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from envs.core.constants import GRAVITY
-from envs.core.longitudinal import driving_resistance
+from envs.core.vehicles.longitudinal import driving_resistance
 
 
 def path_acceleration(

@@ -12,9 +12,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from envs.core.combined_slip import workload  # noqa: E402
-from envs.core.tires import slip_ratio  # noqa: E402
-from envs.rendering import figure_frame  # noqa: E402
+from envs.core.tires.combined_slip import workload  # noqa: E402
+from envs.core.tires.curves import slip_ratio  # noqa: E402
+from envs.render.figure import figure_frame  # noqa: E402
 
 #: The wheel seen from above in plot coordinates (heading up): width 0.35, length 1.
 WHEEL_OUTLINE = np.array([[-0.175, -0.5], [0.175, -0.5], [0.175, 0.5], [-0.175, 0.5]])

@@ -1,6 +1,6 @@
 """Frames of Cornering-v0 drawn with highway-env's graphics.
 
-The track becomes a highway-env road network (`envs.highway_track`), its lanes drawn with
+The track becomes a highway-env road network (`envs.highway.track`), its lanes drawn with
 `LaneGraphics` over friction patches shaded by μmax; the car is a highway-env `Vehicle`
 drawn by `VehicleGraphics` at the planar model's pose, with its travelled path; an inset
 shows each tire's force on its friction circle (radius μmax N, wheel frame, forward up).
@@ -22,9 +22,9 @@ from highway_env.road.road import Road  # noqa: E402
 from highway_env.vehicle.graphics import VehicleGraphics  # noqa: E402
 from highway_env.vehicle.kinematics import Vehicle  # noqa: E402
 
-from envs.core.combined_slip import workload  # noqa: E402
-from envs.core.track import Track, segment_point  # noqa: E402
-from envs.highway_track import highway_lanes, road_network  # noqa: E402
+from envs.core.roads.track import Track, segment_point  # noqa: E402
+from envs.core.tires.combined_slip import workload  # noqa: E402
+from envs.highway.track import highway_lanes, road_network  # noqa: E402
 
 WIDTH, HEIGHT = 640, 420
 #: Pixels per metre.

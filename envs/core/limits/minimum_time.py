@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from envs.core.constants import GRAVITY
-from envs.core.longitudinal import VehicleArrays, driving_resistance
-from envs.core.presets import VehicleParams
-from envs.core.roads import MU_MAX, RoadBatch, surface_at
+from envs.core.roads.surfaces import MU_MAX, RoadBatch, surface_at
+from envs.core.vehicles.longitudinal import VehicleArrays, driving_resistance
+from envs.core.vehicles.presets import VehicleParams
 
 
 @dataclass(frozen=True)

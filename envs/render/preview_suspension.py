@@ -13,8 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from envs.core.road_profiles import profile_at  # noqa: E402
-from envs.rendering import figure_frame  # noqa: E402
+from envs.core.roads.profiles import profile_at  # noqa: E402
+from envs.render.figure import figure_frame  # noqa: E402
 
 #: Vertical exaggeration of the side view: road and body motions are centimetres.
 EXAGGERATION = 10.0

@@ -11,14 +11,14 @@ double closed-loop pole at ω_n:
 J_n is the inertia a driven wheel feels while the tire grips (its share of the car's mass
 reflected through the radius, scaled by 1 − λ* because V = (1 − λ*) V_w). The baselines
 (`baselines.slip_control`, `baselines.bang_bang`) and the friction-estimation run
-(`envs.core.friction_estimation`) all use these two functions.
+(`envs.core.control.friction_estimation`) all use these two functions.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from envs.core.presets import VehicleParams
+from envs.core.vehicles.presets import VehicleParams
 
 
 def pole_placement_gains(

@@ -3,7 +3,7 @@
 
 highway-env's frame is ours (x, y; it draws y downwards); its `clockwise` arcs sweep with
 increasing phase, i.e. counter-clockwise (a left turn) in our x-y frame, and its lateral
-coordinate is positive to the left of the heading in that frame, like `envs.core.track`.
+coordinate is positive to the left of the heading in that frame, like `envs.core.roads.track`.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import numpy as np
 from highway_env.road.lane import AbstractLane, CircularLane, LineType, StraightLane
 from highway_env.road.road import RoadNetwork
 
-from envs.core.track import Track
+from envs.core.roads.track import Track
 
 #: Lane width drawn by highway-env [m].
 LANE_WIDTH = 8.0

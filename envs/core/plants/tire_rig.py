@@ -8,7 +8,7 @@ inertia is large against the wheel's over one second) and lets the wheel spin an
     α: integrated from a steering-rate command, |dα/dt| ≤ rate_max, |α| ≤ α_max, or prescribed
 
 (f_x, f_y) come from `combined_slip.tire_forces` (λ-Method, brush or combined Magic Formula).
-The wheel and motor updates are `envs.core.wheel`'s; the tire slope ∂f_x/∂λ that the
+The wheel and motor updates are `envs.core.tires.wheel`'s; the tire slope ∂f_x/∂λ that the
 semi-implicit update needs is a central difference of the same force function, so every tire
 model integrates with one scheme. The tire is steady-state (no relaxation length).
 """
@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
-from envs.core.tires import slip_ratio_and_slope
-from envs.core.wheel import implicit_wheel_change, lag_factors, lagged_torque
+from envs.core.tires.combined_slip import TireParams, longitudinal_slope, tire_forces
+from envs.core.tires.curves import slip_ratio_and_slope
+from envs.core.tires.wheel import implicit_wheel_change, lag_factors, lagged_torque
 
 
 @dataclass(frozen=True)

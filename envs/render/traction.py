@@ -12,9 +12,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
-from envs.core.roads import MU_MAX, RoadBatch, friction_coefficient, surface_at  # noqa: E402
-from envs.core.tires import slip_ratio  # noqa: E402
-from envs.rendering import figure_frame  # noqa: E402
+from envs.core.roads.surfaces import MU_MAX, RoadBatch, friction_coefficient, surface_at  # noqa: E402
+from envs.core.tires.curves import slip_ratio  # noqa: E402
+from envs.render.figure import figure_frame  # noqa: E402
 
 VIEW_BEHIND, VIEW_AHEAD = 6.0, 14.0  # m of road shown around the car
 

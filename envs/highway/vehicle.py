@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 from highway_env.vehicle.kinematics import Vehicle
 
-from envs.core.combined_slip import TIRE_MODELS, TireParams
-from envs.core.longitudinal import driving_resistance
-from envs.core.planar import PlanarGeometry, PlanarState, planar_step
-from envs.core.presets import FPEV2_KANON, VehicleParams
-from envs.core.steering import SteeringParams
+from envs.core.tires.combined_slip import TIRE_MODELS, TireParams
+from envs.core.vehicles.longitudinal import driving_resistance
+from envs.core.vehicles.planar import PlanarGeometry, PlanarState, planar_step
+from envs.core.vehicles.presets import FPEV2_KANON, VehicleParams
+from envs.core.vehicles.steering import SteeringParams
 
 
 class CombinedSlipVehicle(Vehicle):

@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from envs.core.constants import GRAVITY, RPM
-from envs.core.halfcar import TractorParams
-from envs.core.roads import Surface, burckhardt_surface, register_surface
+from envs.core.plants.halfcar import TractorParams
+from envs.core.roads.surfaces import Surface, burckhardt_surface, register_surface
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ class VehicleParams:
     @property
     def drag(self) -> tuple[float, float, float]:
         """(a, b, c) of the driving resistance F_DR = a + b|V| + cV² [N, N s/m, N s²/m²]
-        (`envs.core.longitudinal.driving_resistance`)."""
+        (`envs.core.vehicles.longitudinal.driving_resistance`)."""
         return self.drag_a, self.drag_b, self.drag_c
 
     @property

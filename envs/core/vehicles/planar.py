@@ -9,7 +9,7 @@ Per wheel i at (x_i, y_i) in the body frame (front x_i = l_f, rear −l_r; left 
 the contact-point velocity (v_x − r y_i, v_y + r x_i), turned into the wheel frame by the
 wheel's steering angle (δ at the front, 0 at the rear), gives the slip angle
 α_i = −atan2(v_lat, v_long) (α > 0: heading counter-clockwise from the velocity, f_y > 0;
-`envs.core.combined_slip`) and the slip ratio λ_i = (V_w − |V_i|)/max(V_w, |V_i|)
+`envs.core.tires.combined_slip`) and the slip ratio λ_i = (V_w − |V_i|)/max(V_w, |V_i|)
 (eq. 2-15). The tire library gives (f_x, f_y) per unit load; loads follow the quasi-static
 longitudinal and lateral load transfer of the previous substep's accelerations
 (per wheel the straight-line car's eqs. 4-4, 4-5 with F_all − F_DR = m a_x,
@@ -17,11 +17,11 @@ longitudinal and lateral load transfer of the previous substep's accelerations
 transfer shared between the axles in proportion to their static loads [assumed]).
 
 Body: m(v̇_x − r v_y) = ΣF_x − F_drag, m(v̇_y + r v_x) = ΣF_y, I_z ṙ = Σ(x_i F_y,i − y_i F_x,i).
-Wheels: (J/r_w²) V̇_w = T/r_w − F_x,wheel with the semi-implicit update of `envs.core.wheel`
+Wheels: (J/r_w²) V̇_w = T/r_w − F_x,wheel with the semi-implicit update of `envs.core.tires.wheel`
 (shared with the straight-line car and the tire rig); motor torque with the same first-order
 lag and the same limits |T| ≤ min(T_max, P_max/|ω|), faded near the top speed
-(`envs.core.wheel.motor_torque_limit`, evaluated at the step's start); undriven
-axles have no torque. Steering (EPS, `envs.core.steering`): the command is an angle in
+(`envs.core.tires.wheel.motor_torque_limit`, evaluated at the step's start); undriven
+axles have no torque. Steering (EPS, `envs.core.vehicles.steering`): the command is an angle in
 ±δ_max, followed at most at a rate δ̇_max, ideally or through a friction-loaded column.
 Body velocities are updated semi-implicitly after the wheels; positions from the new
 velocities.
@@ -33,12 +33,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core.combined_slip import TireParams, longitudinal_slope, tire_forces
-from envs.core.longitudinal import driving_resistance, load_coefficients, transferred_loads
-from envs.core.presets import VehicleParams
-from envs.core.steering import SteeringColumn, SteeringParams
-from envs.core.tires import slip_ratio_and_slope
-from envs.core.wheel import fade_gain, implicit_wheel_change, lag_factors, lagged_torque, motor_torque_limit
+from envs.core.tires.combined_slip import TireParams, longitudinal_slope, tire_forces
+from envs.core.tires.curves import slip_ratio_and_slope
+from envs.core.tires.wheel import fade_gain, implicit_wheel_change, lag_factors, lagged_torque, motor_torque_limit
+from envs.core.vehicles.longitudinal import driving_resistance, load_coefficients, transferred_loads
+from envs.core.vehicles.presets import VehicleParams
+from envs.core.vehicles.steering import SteeringColumn, SteeringParams
 
 #: Speed floor [m/s] under which slip angles are not defined (the car is nearly stopped); the
 #: driving resistance's constant part is smoothed over it.
@@ -51,7 +51,7 @@ RESIDUAL_TOLERANCE = 1e-9
 class PlanarState:
     """Mutable batch state: (N,) body arrays, (N, 4) wheel arrays (FL, FR, RL, RR), the
     previous substep's body-frame accelerations (for the load transfer), and the steering
-    actuator's reference, column rate and bristle state (`envs.core.steering`)."""
+    actuator's reference, column rate and bristle state (`envs.core.vehicles.steering`)."""
 
     x: np.ndarray
     y: np.ndarray

@@ -13,9 +13,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from envs.core.roads import map_mu_max  # noqa: E402
-from envs.core.tires import slip_ratio  # noqa: E402
-from envs.rendering import figure_frame  # noqa: E402
+from envs.core.roads.surfaces import map_mu_max  # noqa: E402
+from envs.core.tires.curves import slip_ratio  # noqa: E402
+from envs.render.figure import figure_frame  # noqa: E402
 
 
 def render_frame(task: Any, i: int) -> np.ndarray:

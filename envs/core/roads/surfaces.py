@@ -18,7 +18,7 @@ from typing import Any, Sequence, Union
 
 import numpy as np
 
-from envs.core.tires import MF_SHAPE, burckhardt, burckhardt_peak, magic_formula, magic_formula_stiffness
+from envs.core.tires.curves import MF_SHAPE, burckhardt, burckhardt_peak, magic_formula, magic_formula_stiffness
 
 MU_MAX, SLIP_PEAK, MF_D, MF_B, MF_C, MF_E, BK_C1, BK_C2, BK_C3 = range(9)
 N_SURFACE_PARAMS = 9

@@ -5,11 +5,11 @@ Both actuators follow a reference δ_ref that moves towards the commanded angle 
 
 - `SteeringParams` (ideal): δ = δ_ref.
 - `SteeringColumn`: a 1-DOF column referred to the road-wheel angle with stick-slip friction
-  from the friction library (LuGre, `envs.core.friction`, docs/design.md#stick-slip-friction),
+  from the friction library (LuGre, `envs.core.plants.friction`, docs/design.md#stick-slip-friction),
       J δ̈ = τ − F_LuGre(δ̇) − t_p F_y,front,
   the tires' aligning moment through the pneumatic trail t_p, and the EPS motor torque τ
   (|τ| ≤ torque_max) from the ECU's position servo at the physics rate: Jeon-2000's adaptive
-  friction compensation or its PID (`envs.core.friction_compensation`), tracking δ_ref with
+  friction compensation or its PID (`envs.core.control.friction_compensation`), tracking δ_ref with
   the reference rate as ė's feed-forward. At ±angle_max the column stops. Every column value
   here is [assumed]: the thesis gives only the range.
 
@@ -25,8 +25,8 @@ from typing import Protocol
 
 import numpy as np
 
-from envs.core.friction import LuGreParams, PlantState, lugre_step
-from envs.core.friction_compensation import AdaptiveGains, AdaptiveLaw, PIDLaw
+from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw, PIDLaw
+from envs.core.plants.friction import LuGreParams, PlantState, lugre_step
 
 SERVOS = ("pid", "adaptive")
 

@@ -18,7 +18,7 @@ with the measured acceleration: F_all − F_DR = M a_x.
 
 Estimation run (the thesis' first pass over the track). The front axle tracks the sinusoidal
 slip reference λ* = K1 sin(2π K2 t) + K3 (eq. 3-7; K1, K2, K3 = 0.1, 1 Hz, 0.1) with the SRC
-(`envs.core.slip_control`), sweeping the λ-μ curve from 0 to 0.2 once per period, past the
+(`envs.core.control.slip_control`), sweeping the λ-μ curve from 0 to 0.2 once per period, past the
 peak at λp0 = 0.16. μmax over the road is the peak μ̂ of each sweep, assigned to the stretch
 of road around the front wheels' position when that peak was measured: spatial resolution
 ΔX = V_ref/K2 (eq. 3-8). Boundaries lie half-way between consecutive sweeps' peak positions,
@@ -42,12 +42,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from envs.core import longitudinal as lon
 from envs.core import rng
-from envs.core.presets import VehicleParams
-from envs.core.roads import RoadBatch
-from envs.core.slip_control import pi_torque, src_gains
-from envs.core.tires import MF_SHAPE, magic_formula, magic_formula_stiffness, slip_ratio, wheel_speed_for_slip
+from envs.core.control.slip_control import pi_torque, src_gains
+from envs.core.roads.surfaces import RoadBatch
+from envs.core.tires.curves import MF_SHAPE, magic_formula, magic_formula_stiffness, slip_ratio, wheel_speed_for_slip
+from envs.core.vehicles import longitudinal as lon
+from envs.core.vehicles.presets import VehicleParams
 
 FRONT, REAR = 0, 1
 #: Start of the first segment [m]: the first estimate also covers the road behind the run.

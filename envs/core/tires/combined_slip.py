@@ -38,7 +38,7 @@ from typing import Callable
 
 import numpy as np
 
-from envs.core.tires import MF_SHAPE, magic_formula, magic_formula_stiffness
+from envs.core.tires.curves import MF_SHAPE, magic_formula, magic_formula_stiffness
 
 TIRE_MODELS = ("lambda_method", "brush", "magic_formula")
 #: Slip ratio floor near a locked wheel, where the brush model divides by 1 + λ.
@@ -176,7 +176,7 @@ SLOPE_STEP = 1e-6
 
 def longitudinal_slope(model: str, slip: np.ndarray, slip_angle: np.ndarray, tire: TireParams) -> np.ndarray:
     """max(∂f_x/∂λ, 0) by central differences: the stabilising slope the semi-implicit wheel
-    update linearises the tire force with (`envs.core.wheel.implicit_wheel_change`)."""
+    update linearises the tire force with (`envs.core.tires.wheel.implicit_wheel_change`)."""
     ahead, _ = tire_forces(model, slip + SLOPE_STEP, slip_angle, tire)
     behind, _ = tire_forces(model, slip - SLOPE_STEP, slip_angle, tire)
     return np.maximum((ahead - behind) / (2.0 * SLOPE_STEP), 0.0)

@@ -12,9 +12,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from envs.core.friction import LuGreParams, stribeck_force  # noqa: E402
-from envs.core.positioning import reference  # noqa: E402
-from envs.rendering import figure_frame  # noqa: E402
+from envs.core.plants.friction import LuGreParams, stribeck_force  # noqa: E402
+from envs.core.plants.positioning import reference  # noqa: E402
+from envs.render.figure import figure_frame  # noqa: E402
 
 
 def render_frame(task: Any, i: int) -> np.ndarray:
