@@ -61,8 +61,8 @@ class BangBang:
         damping: float = 1.0,
         switch_delay: float | None = None,
     ):
-        vehicle = env.vehicle
-        self.vehicle = vehicle
+        vehicle = env.car
+        self.car = vehicle
         self.dt = env.dt
         self.driven = vehicle.driven_axles
         self.n_axles = len(self.driven)
@@ -106,7 +106,7 @@ class BangBang:
         x_final = np.asarray(info["x_final"], dtype=np.float64)[rows]
         v_final = np.asarray(info["v_final_target"], dtype=np.float64)[rows]
         _, self.v_limit[rows] = braking_limit_curve(
-            prior, self.vehicle, np.zeros(rows.size), x_final, v_final, CURVE_POINTS
+            prior, self.car, np.zeros(rows.size), x_final, v_final, CURVE_POINTS
         )
         self.spacing[rows] = x_final / (CURVE_POINTS - 1)
         self.x_final[rows] = x_final

@@ -75,9 +75,9 @@ class Conventional:
         yaw_rate_gain: float = 0.3,
         feedforward_distance: float | None = None,
     ):
-        vehicle = env.vehicle
+        vehicle = env.car
         config = env.config
-        self.vehicle = vehicle
+        self.car = vehicle
         self.geometry = PlanarGeometry.of(vehicle)
         self.dt = env.dt
         self.lambda_p0 = float(config["lambda_p0"] if lambda_p0 is None else lambda_p0)
@@ -133,10 +133,10 @@ class Conventional:
         speed = np.maximum(np.hypot(signals["vx"], signals["vy"]), 1.0)
         # The course (velocity direction) relative to the lane: heading error plus sideslip.
         error = signals["heading_error"] + np.arctan2(signals["vy"], np.maximum(signals["vx"], 0.1))
-        front_offset = signals["lateral"] + self.vehicle.l_front * np.sin(error)
+        front_offset = signals["lateral"] + self.car.l_front * np.sin(error)
         feedback = -heading_gain * error - np.arctan(lateral_gain * front_offset / speed)
         yaw_rate_error = speed * (signals["curvature"] @ self.current_weights) - signals["yaw_rate"]
-        return self.vehicle.wheelbase * curvature + feedback + yaw_rate_gain * yaw_rate_error
+        return self.car.wheelbase * curvature + feedback + yaw_rate_gain * yaw_rate_error
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         signals = self.decode(np.asarray(obs, dtype=np.float64))

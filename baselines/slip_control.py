@@ -14,7 +14,6 @@ import numpy as np
 
 from envs.core.control.slip_control import pi_torque, src_gains
 from envs.core.tires.curves import wheel_speed_for_slip
-from envs.traction import SPEED_SCALE
 
 
 class FullThrottle:
@@ -55,8 +54,9 @@ class SlipRatioControl:
     def __init__(
         self, env: Any, slip_target: float | None = None, natural_frequency: float = 15.0, damping: float = 1.0
     ):
-        vehicle = env.vehicle
+        vehicle = env.car
         self.dt = env.dt
+        self.observation = env.observation_layout
         self.driven = vehicle.driven_axles
         self.n_axles = len(self.driven)
         self.slip_target = np.asarray(vehicle.lambda_p0 if slip_target is None else slip_target, dtype=np.float64)
@@ -78,8 +78,8 @@ class SlipRatioControl:
         return self.slip_target
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        speed = obs[:, 0:1] * SPEED_SCALE
-        wheel = obs[:, 1 : 1 + self.n_axles] * SPEED_SCALE
+        measured = self.observation.decode(obs)
+        speed, wheel = measured["speed"][:, None], measured["wheel_speed"]
         error = wheel_speed_for_slip(speed, self.slip_reference(info)) - wheel
         torque, self.integral = pi_torque(error, self.integral, self.kp, self.ki, self.dt, self.torque_max)
         return torque / self.torque_max

@@ -3,7 +3,7 @@
 Every controller decides a damping coefficient c [N s/m] per step and asks the valve for it
 through the inverse valve map (`command_for_damping`); the valve's lag and hysteresis are
 the plant's. They read the observation (decoded by `envs.preview_suspension.decode_observation`)
-and the tractor's public data (`env.vehicle`: valve map, preview distances, LiDAR period).
+and the tractor's public data (`env.tractor`: valve map, preview distances, LiDAR period).
 
 - `passive`: c = 1.5e4 N s/m, the passive reference (Table 10's "passive").
 - `roughness` (thesis): the road-roughness index R from the LiDAR scans (RANSAC line, RMS of
@@ -39,8 +39,8 @@ class _DampingController:
     privileged = False
 
     def __init__(self, env: Any):
-        self.tractor = env.vehicle
-        self.valve = env.vehicle.valve
+        self.tractor = env.tractor
+        self.valve = env.tractor.valve
         self.dt = env.dt
         self.time = np.zeros(0)
         self.last_age = np.zeros(0)
@@ -78,7 +78,7 @@ class Passive(_DampingController):
 
     def __init__(self, env: Any, damping: float | None = None):
         super().__init__(env)
-        self.value = env.vehicle.params.passive_damping if damping is None else damping
+        self.value = env.tractor.params.passive_damping if damping is None else damping
 
     def damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:
         return np.full(signals["speed"].shape, self.value)
@@ -140,7 +140,7 @@ def roughness_schedule(
     env: Any, levels: tuple[float, ...], damping: tuple[float, ...], length: float
 ) -> RoughnessSchedule:
     """The roughness schedule on the env's LiDAR scan points and noise."""
-    return RoughnessSchedule(env.vehicle.preview_distances, levels, damping, length, env.config["lidar_noise"])
+    return RoughnessSchedule(env.tractor.preview_distances, levels, damping, length, env.config["lidar_noise"])
 
 
 class Roughness(_DampingController):
@@ -229,10 +229,10 @@ class BumpPreview(_DampingController):
         detector: BumpDetector = BumpDetector(),
     ):
         super().__init__(env)
-        self.soft_damping = env.vehicle.valve.damping_min if soft_damping is None else soft_damping
+        self.soft_damping = env.tractor.valve.damping_min if soft_damping is None else soft_damping
         self.timer = BumpTimer(detector, half_length, lead, hold)
         self.parts.append(self.timer)
-        self.base = env.vehicle.params.passive_damping
+        self.base = env.tractor.params.passive_damping
         self.soft_speed = soft_above_hz * bump_length
 
     def base_damping(self, signals: dict[str, np.ndarray], new_scan: np.ndarray) -> np.ndarray:

@@ -49,7 +49,7 @@ class LambdaMethod:
         damping: float = 1.0,
         steer_gain: float = 30.0,
     ):
-        rig = env.vehicle
+        rig = env.rig
         self.rig = rig
         self.dt = env.dt
         self.steered = env.config["task"] == "direction"

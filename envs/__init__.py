@@ -35,7 +35,9 @@ def observation_keywords(env_id: str) -> tuple[str, ...]:
     OBSERVATION_KEYWORDS): an agent is scored on an env built with the values it was trained with."""
     if env_id not in ENVIRONMENTS:
         return ()
-    return tuple(getattr(_module(env_id), "OBSERVATION_KEYWORDS", ()))
+    module = _module(env_id)
+    layout = getattr(module, "OBSERVATION", None)
+    return layout.keywords if layout is not None else tuple(getattr(module, "OBSERVATION_KEYWORDS", ()))
 
 
 def observation_overrides(env_id: str, trained_kwargs: dict[str, Any]) -> dict[str, Any]:

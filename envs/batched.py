@@ -1,17 +1,10 @@
 """The single env and the native vector env around one batched task (docs/design.md#single-env-and-native-vector-env).
 
-Every environment is a *task*: batched numpy logic over N rows (physics state, scenario draws,
-sensors, reward, metrics). The single env is a batch of one; the vector env is a batch of N
-with same-step autoreset. Both classes here are thin: they validate actions, seed rows and lay
-out `info` the way Gymnasium does. A task provides
-
-    num_envs, config, vehicle, dt, single_action_space, single_observation_space
-    seed(index, seeds), reset(index)
-    step(actions) -> (obs, reward, terminated, truncated, reward_components)
-    step_info() -> {key: (N, ...) array}     # per-step info every controller may read
-    episode_metrics(index) -> {name: array}  # physical units, at episode end
-    trace_signals() -> {name: (N, ...) array} # true signals for plots
-    render_frame(i) -> (H, W, 3) uint8
+Every environment is a *task* (`envs.task.Task`): batched numpy logic over N rows (physics state,
+scenario draws, sensors, reward, metrics). The single env is a batch of one; the vector env is a
+batch of N with same-step autoreset. Both classes here are thin: they validate actions, seed rows
+and lay out `info` the way Gymnasium does. An env's public data (its car, rig or tractor) is a
+read-only attribute named for what it is (`envs.task.public_data`).
 """
 
 from __future__ import annotations
@@ -24,6 +17,8 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
+
+from envs.task import ObservationLayout
 
 
 def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
@@ -103,9 +98,10 @@ class _TaskOwner:
         self.render_mode = render_mode
 
     @property
-    def vehicle(self) -> Any:
-        """The car's public data (what its engineer knows): not privileged."""
-        return self.task.vehicle
+    def observation_layout(self) -> ObservationLayout:
+        """The observation's blocks (names, widths, scalings, bounds); `decode(obs)` reads a batch of
+        observations back in physical units by name."""
+        return self.task.observation_layout
 
     @property
     def dt(self) -> float:
@@ -151,10 +147,10 @@ class TaskEnv(_TaskOwner, gym.Env):
         if self._needs_reset:
             raise ResetNeeded("step() called before reset() or after the episode ended: call reset() first")
         action = check_action(action, self.action_space.shape)[None]
-        obs, reward, terminated, truncated, parts = self.task.step(action)
+        obs, reward, terminated, truncated, reward_terms = self.task.step(action)
         self._needs_reset = bool(terminated[0] or truncated[0])
         info = self._step_info()
-        info.update({key: float(value[0]) for key, value in parts.items()})
+        info.update({key: float(value[0]) for key, value in reward_terms.items()})
         if terminated[0] or truncated[0]:
             info["episode_metrics"] = {k: float(v[0]) for k, v in self.task.episode_metrics(self._index).items()}
         if self.render_mode == "human" and self.task.steps[0] % self._render_every == 0:
@@ -258,7 +254,7 @@ class TaskVectorEnv(_TaskOwner, VectorEnv):
         if not self._reset_done:
             raise ResetNeeded("step() called before reset(): call reset() first")
         actions = check_action(actions, (self.num_envs,) + self.single_action_space.shape)
-        obs, reward, terminated, truncated, parts = self.task.step(actions)
+        obs, reward, terminated, truncated, reward_terms = self.task.step(actions)
         done = terminated | truncated
         step_info = self.task.step_info()
         info = with_masks(step_info, self._every)
@@ -271,14 +267,14 @@ class TaskVectorEnv(_TaskOwner, VectorEnv):
             for key, value in self.task.episode_metrics(finished).items():
                 full_metrics[key] = np.full(self.num_envs, np.nan)
                 full_metrics[key][finished] = value
-            final_info = with_masks({**step_info, **parts}, done)
+            final_info = with_masks({**step_info, **reward_terms}, done)
             final_info["episode_metrics"], final_info["_episode_metrics"] = with_masks(full_metrics, done), done.copy()
             info["final_obs"], info["_final_obs"] = final_obs, done.copy()
             info["final_info"], info["_final_info"] = final_info, done.copy()
             self.task.reset(finished)
             obs = self.task.obs
             info.update(with_masks(self.task.step_info(), self._every))  # the new episodes' values
-        info.update(with_masks(parts, ~done))
+        info.update(with_masks(reward_terms, ~done))
         return obs.copy(), reward.astype(np.float64), terminated.copy(), truncated.copy(), info
 
     def trace_signals(self) -> dict[str, np.ndarray]:

@@ -21,9 +21,9 @@ class LongitudinalCar:
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs
         self.config = config
-        self.vehicle: VehicleParams = build_vehicle(config)
-        self.arrays = lon.VehicleArrays.from_params(self.vehicle)
-        self.driven = self.vehicle.driven_axles
+        self.car: VehicleParams = build_vehicle(config)
+        self.arrays = lon.VehicleArrays.from_params(self.car)
+        self.driven = self.car.driven_axles
         # Driven axles are contiguous columns (front, rear or both): a slice avoids copies.
         self.driven_columns = slice(int(self.driven[0]), int(self.driven[-1]) + 1)
         self.n_axles = len(self.driven)

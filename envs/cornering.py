@@ -32,6 +32,7 @@ from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles.planar import PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
 from envs.core.vehicles.presets import VehicleParams
 from envs.core.vehicles.steering import SERVOS, SteeringColumn, SteeringParams
+from envs.task import public_data
 
 #: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
 #: [rad], curvature × length [m], slip angle [rad].
@@ -243,8 +244,8 @@ class CorneringTask:
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs
         self.config = config
-        self.vehicle = build_vehicle(config)
-        self.geometry = PlanarGeometry.of(self.vehicle)
+        self.car = build_vehicle(config)
+        self.geometry = PlanarGeometry.of(self.car)
         eps = SteeringParams(config["steer_angle_max"], config["steer_rate_max"])
         self.steering = (
             eps if config["steering_column"] is None else SteeringColumn(num_envs, config["steering_column"], eps)
@@ -297,7 +298,7 @@ class CorneringTask:
             np.repeat(mu[:, None], 4, axis=1), np.full((n, 4), cfg["lambda_p0"]), np.full((n, 4), cfg["phi"])
         )
         try:
-            steady_cornering(self.model, self.vehicle, self.geometry, tire, speed, 1.0 / radius)
+            steady_cornering(self.model, self.car, self.geometry, tire, speed, 1.0 / radius)
         except ValueError:
             raise ValueError(
                 f"Cornering-v0: vehicle/vehicle_params, tire_model={self.model!r}, lambda_p0={cfg['lambda_p0']}, "
@@ -335,7 +336,7 @@ class CorneringTask:
         self._build_tracks(index, curvature, mu)
         self.tire.mu_max[index] = mu[:, None]
         tire = self.tire.take(index)
-        start = steady_cornering(self.model, self.vehicle, self.geometry, tire, speed, curvature)
+        start = steady_cornering(self.model, self.car, self.geometry, tire, speed, curvature)
         for name, value in vars(start).items():
             getattr(self.state, name)[index] = value
         self.steps[index] = 0
@@ -365,7 +366,7 @@ class CorneringTask:
         if missing:
             v, r, m, b = (np.array(column) for column in zip(*missing))
             length = r * np.deg2rad(self.config["arc_angle_deg"])
-            resistance = specific_resistance(self.vehicle)
+            resistance = specific_resistance(self.car)
             limit = arc_limit(v, r, m, length, b, resistance, self.config["stop_speed"], ORACLE_DT)
             if len(self.oracle_cache) + len(missing) > ORACLE_CACHE_SIZE:
                 self.oracle_cache.clear()
@@ -408,7 +409,7 @@ class CorneringTask:
         sub_dt = self.dt / self.n_substeps
         record = planar_step(
             self.model,
-            self.vehicle,
+            self.car,
             self.geometry,
             self.steering,
             self.state,
@@ -579,6 +580,10 @@ class CorneringTask:
         return render_frame(self, i)
 
 
+#: What `env.car` is (what a controller's engineer knows).
+CAR_DOC = "The car (VehicleParams): mass, geometry, motors, tires' λp0; public, not privileged."
+
+
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> CorneringTask:
     return CorneringTask(num_envs, make_config(kwargs))
 
@@ -737,9 +742,11 @@ class CorneringEnv(TaskEnv):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)
 
 
 class CorneringVectorEnv(TaskVectorEnv):
     """Native batched Cornering-v0 (see `CorneringEnv` for the task). Same-step autoreset."""
 
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)

@@ -31,6 +31,7 @@ from envs.core.limits.minimum_time import bang_bang_plan, braking_limit_curve
 from envs.core.roads.surfaces import MU_MAX_RANGE, is_mu_max, map_mu_max, road_from_segments
 from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles import longitudinal as lon
+from envs.task import public_data
 
 SPEED_SCALE = 20.0  # [m/s]
 DISTANCE_SCALE = 40.0  # [m]
@@ -216,7 +217,7 @@ class MinimumTimeTask(LongitudinalCar):
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
         super().__init__(num_envs, config)
-        vehicle = self.vehicle
+        vehicle = self.car
         self.lambda_p0 = vehicle.lambda_p0 if config["lambda_p0"] is None else config["lambda_p0"]
         self.estimation = EstimationSettings()
         # The oracle's grid: ORACLE_STEP on the longest track the config allows (fixed, so an
@@ -340,13 +341,11 @@ class MinimumTimeTask(LongitudinalCar):
             segments[:, 0, 1] = np.where(present, start + rng.draw(cfg["patch_length"], u[:, 6]), 0.0)
             segments[:, 0, 2] = np.where(present, rng.draw(cfg["patch_mu"], u[:, 7]), 0.0)
         road = road_from_segments(segments, true_default, self.lambda_p0)
-        plan = bang_bang_plan(road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
+        plan = bang_bang_plan(road, self.car, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         # A start above the braking-limit curve cannot meet the target: start at 90 % of it.
         if not plan.feasible.all():
             v_initial = np.where(plan.feasible, v_initial, 0.9 * self._limit_at_start(road, x_final, v_final))
-            plan = bang_bang_plan(
-                road, self.vehicle, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points
-            )
+            plan = bang_bang_plan(road, self.car, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         prior_segments, prior_default = self._prior(segments, true_default, x_final, u[:, 8])
         return Episodes(
             x_final,
@@ -361,7 +360,7 @@ class MinimumTimeTask(LongitudinalCar):
         )
 
     def _limit_at_start(self, road: Any, x_final: np.ndarray, v_final: np.ndarray) -> np.ndarray:
-        return braking_limit_curve(road, self.vehicle, np.zeros_like(x_final), x_final, v_final, self.oracle_points)[1][
+        return braking_limit_curve(road, self.car, np.zeros_like(x_final), x_final, v_final, self.oracle_points)[1][
             :, 0
         ]
 
@@ -387,10 +386,10 @@ class MinimumTimeTask(LongitudinalCar):
         tab7) gives the same map every time: it is estimated once per process."""
         # Every run covers the longest track the config allows, so a row's map depends only on
         # its own road, never on the other episodes of the batch.
-        x_end = np.full(len(x_final), self.config["x_final"][1] + ESTIMATION_MARGIN + self.vehicle.l_front)
+        x_end = np.full(len(x_final), self.config["x_final"][1] + ESTIMATION_MARGIN + self.car.l_front)
         if self.fixed_road and not self._noisy:
             key = (
-                self.vehicle,
+                self.car,
                 self.lambda_p0,
                 self.estimation,
                 segments[0].tobytes(),
@@ -415,7 +414,7 @@ class MinimumTimeTask(LongitudinalCar):
             road = road_from_segments(segments[chunk], mu_default[chunk], self.lambda_p0)
             estimate, _ = estimate_friction_map(
                 road,
-                self.vehicle,
+                self.car,
                 float(np.max(x_end)),
                 self.estimation,
                 *self.noise,
@@ -565,6 +564,10 @@ def observation_bounds(n_axles: int) -> np.ndarray:
     return np.array(high, dtype=np.float32)
 
 
+#: What `env.car` is (what a controller's engineer knows).
+CAR_DOC = "The car (VehicleParams): mass, geometry, motors, driven axles; public, not privileged."
+
+
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> MinimumTimeTask:
     return MinimumTimeTask(num_envs, make_config(kwargs))
 
@@ -696,9 +699,11 @@ class MinimumTimeEnv(TaskEnv):
     """
 
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)
 
 
 class MinimumTimeVectorEnv(TaskVectorEnv):
     """Native batched MinimumTime-v0 (see `MinimumTimeEnv`). Same-step autoreset."""
 
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)

@@ -35,6 +35,7 @@ from envs.core.plants.halfcar import (
 from envs.core.roads.profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
 from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 from envs.core.vehicles.presets import TRACTOR_PROTO
+from envs.task import public_data
 
 #: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
 #: G_d(n0) calibrated so that the passive tractor at 8 km/h gives Table 10's RMS body
@@ -272,18 +273,18 @@ class PreviewSuspensionTask:
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs
         self.config = config
-        self.tractor, self.valve = build_tractor(config)
-        check_tractor(self.tractor, self.valve, config)
-        self.grid = check_buffers(self.tractor, config, num_envs)
-        self.gas: GasSpring | None = gas_spring(self.tractor) if config["spring_model"] == "gas" else None
-        self.mass_inverse = np.linalg.inv(body_mass_matrix(self.tractor))
+        self.tractor_params, self.valve = build_tractor(config)
+        check_tractor(self.tractor_params, self.valve, config)
+        self.grid = check_buffers(self.tractor_params, config, num_envs)
+        self.gas: GasSpring | None = gas_spring(self.tractor_params) if config["spring_model"] == "gas" else None
+        self.mass_inverse = np.linalg.inv(body_mass_matrix(self.tractor_params))
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.sub_dt = self.dt / self.n_substeps
         self.scan_period = 1.0 / config["lidar_frequency"]
         self.distances = np.linspace(*config["preview_window"], config["preview_points"])
-        self.vehicle = SuspensionTractor(self.tractor, self.valve, self.distances, self.scan_period)
-        self.start = START_MARGIN + self.tractor.wheelbase  # front axle's start on the road [m]
+        self.tractor = SuspensionTractor(self.tractor_params, self.valve, self.distances, self.scan_period)
+        self.start = START_MARGIN + self.tractor_params.wheelbase  # front axle's start on the road [m]
         self.max_steps = max(int(round(config["duration"] / self.dt)), 1)
         n = num_envs
         self.heights = np.zeros((n, self.grid))
@@ -293,7 +294,7 @@ class PreviewSuspensionTask:
         self.bump_end = np.full((n, MAX_BUMPS), -np.inf)
         self.state = HalfCarState.zeros((n, 2))
         self.valve_state = ValveState(np.zeros(n), np.zeros(n))
-        self.damping = np.full((n, 2), self.tractor.passive_damping)
+        self.damping = np.full((n, 2), self.tractor_params.passive_damping)
         self.streams = rng.seed_states(np.arange(n))
         self.steps = np.zeros(n, dtype=np.int64)
         self.scan = np.zeros((n, config["preview_points"]))
@@ -307,7 +308,7 @@ class PreviewSuspensionTask:
         # Substep samples (N, 2, K): reduced along the contiguous last axis, so a row's sums
         # are the same in a batch of one and of N (the vector-equals-single contract).
         self.buffers = {key: np.zeros((n, 2, self.n_substeps)) for key in buffered}
-        self.wheel_offset = np.array([0.0, -self.tractor.wheelbase])
+        self.wheel_offset = np.array([0.0, -self.tractor_params.wheelbase])
         self.sums = {
             key: np.zeros((n, 2))
             for key in ("accel_sq", "cg_accel_sq", "tire_sq", "deflection_sq", "max_deflection", "hits")
@@ -331,7 +332,7 @@ class PreviewSuspensionTask:
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.single_observation_space = box(self.obs_high)
         self.primary_metric = ("improvement_body_accel_pct", 1.0)
-        self.passive_current = float(current_for_damping(np.array(self.tractor.passive_damping), self.valve))
+        self.passive_current = float(current_for_damping(np.array(self.tractor_params.passive_damping), self.valve))
         # The twin's damping is what the valve gives at the passive current (equal to
         # passive_damping up to rounding): a controller commanding it matches the twin exactly.
         self.passive_twin_damping = float(damping_from_current(np.array(self.passive_current), self.valve))
@@ -364,7 +365,7 @@ class PreviewSuspensionTask:
         self.damping[index] = self.passive_twin_damping
         self.steps[index] = 0
         self.scan_index[index] = 0
-        self.prev_action[index] = command_for_damping(np.array(self.tractor.passive_damping), self.valve)
+        self.prev_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
         for store in (self.last, self.sums):
             for array in store.values():
                 array[index] = 0.0
@@ -404,7 +405,7 @@ class PreviewSuspensionTask:
     def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
         action = np.clip(action, -1.0, 1.0)
-        tractor, k_sub = self.tractor, self.n_substeps
+        tractor, k_sub = self.tractor_params, self.n_substeps
         current = current_from_command(action[:, 0], self.valve)
         damping = valve_response(self.valve_state, current, self.valve, self.sub_dt, k_sub)
         # Road under both axles for every substep in one lookup: (N, 2, K) flattened.
@@ -442,7 +443,7 @@ class PreviewSuspensionTask:
     def _accumulate(self, damping: np.ndarray) -> dict[str, np.ndarray]:
         """Statistics of the step's substeps (both columns) and the controlled tractor's
         reward components (means over the substeps)."""
-        cfg, tractor, b = self.config, self.tractor, self.buffers
+        cfg, tractor, b = self.config, self.tractor_params, self.buffers
         static_front = tractor.front_tire_load
         tire_dyn = b["front_tire"] - static_front
         s = self.sums
@@ -506,7 +507,7 @@ class PreviewSuspensionTask:
             self._observe_features(index, accel, integrate)
         obs[index, 0] = accel / ACCEL_SCALE
         obs[index, 1] = self.state.pitch_rate[index, 0] / PITCH_RATE_SCALE
-        obs[index, 2] = last["compression"][index, 0] / self.tractor.travel
+        obs[index, 2] = last["compression"][index, 0] / self.tractor_params.travel
         obs[index, 3] = last["compression_rate"][index, 0] / DEFLECTION_RATE_SCALE
         obs[index, 4] = axle_accel / AXLE_ACCEL_SCALE
         obs[index, 5] = self.speed[index] / SPEED_SCALE
@@ -576,7 +577,7 @@ class PreviewSuspensionTask:
             "passive_body_accel": self.last["body_accel"][:, 1].copy(),
             "deflection": self.last["compression"][:, 0].copy(),
             "damping": self.damping[:, 0].copy(),
-            "tire_force_dyn": self.last["front_tire"][:, 0] - self.tractor.front_tire_load,
+            "tire_force_dyn": self.last["front_tire"][:, 0] - self.tractor_params.front_tire_load,
         }
 
     def render_frame(self, i: int) -> np.ndarray:
@@ -599,6 +600,10 @@ def decode_observation(obs: np.ndarray, tractor: SuspensionTractor) -> dict[str,
         "scan_age": obs[:, 7] * tractor.scan_period,
         "scan": obs[:, N_STATE_OBS : N_STATE_OBS + tractor.preview_distances.size] * PREVIEW_SCALE,
     }
+
+
+#: What `env.tractor` is (what a controller's engineer knows).
+TRACTOR_DOC = "The tractor's public data (SuspensionTractor): parameters, valve map, preview distances, LiDAR period."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> PreviewSuspensionTask:
@@ -754,9 +759,11 @@ class PreviewSuspensionEnv(TaskEnv):
     """
 
     make_task = staticmethod(make_task)
+    tractor = public_data("tractor", TRACTOR_DOC)
 
 
 class PreviewSuspensionVectorEnv(TaskVectorEnv):
     """Native batched PreviewSuspension-v0 (see `PreviewSuspensionEnv`). Same-step autoreset."""
 
     make_task = staticmethod(make_task)
+    tractor = public_data("tractor", TRACTOR_DOC)

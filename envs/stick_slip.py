@@ -178,7 +178,6 @@ class StickSlipTask:
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs
         self.config = config
-        self.vehicle = None  # no vehicle: the plant's parameters are per episode
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.force_limit = config["force_limit"]

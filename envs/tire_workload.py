@@ -21,6 +21,7 @@ from envs.core.tires.combined_slip import (
     workload,
 )
 from envs.core.tires.curves import slip_ratio
+from envs.task import public_data
 
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
@@ -178,7 +179,7 @@ class TireWorkloadTask:
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs
         self.config = config
-        self.vehicle = rig_from_config(config)
+        self.rig = rig_from_config(config)
         self.model = config["tire_model"]
         self.steered = config["task"] == "direction"
         self.dt = 1.0 / config["policy_frequency"]
@@ -258,7 +259,7 @@ class TireWorkloadTask:
         """
         tire = self.tire.take(index)
         if self.steered:
-            slip, alpha, value = best_slip_pair(self.model, self.theta[index], tire, self.vehicle.slip_angle_max)
+            slip, alpha, value = best_slip_pair(self.model, self.theta[index], tire, self.rig.slip_angle_max)
             self.oracle_pair[0][index], self.oracle_pair[1][index] = slip, alpha
             self.oracle_value[index] = value
             return
@@ -285,7 +286,7 @@ class TireWorkloadTask:
     def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
         action = np.clip(action, -1.0, 1.0)
-        rig = self.vehicle
+        rig = self.rig
         sub_dt = self.dt / self.n_substeps
         alpha_before = self.state.slip_angle.copy()
         if self.steered:
@@ -360,7 +361,7 @@ class TireWorkloadTask:
                 wheel + self.noise[0] * z[:, 1],
                 alpha + self.noise[1] * z[:, 2],
             )
-        rig = self.vehicle
+        rig = self.rig
         obs = self.obs
         obs[index, 0] = speed / SPEED_SCALE
         obs[index, 1] = wheel / SPEED_SCALE
@@ -410,6 +411,10 @@ class TireWorkloadTask:
         from envs.render.tire_workload import render_frame
 
         return render_frame(self, i)
+
+
+#: What `env.rig` is (what a controller's engineer knows).
+RIG_DOC = "The tire rig (RigParams): wheel, motor, steering limits; public, not privileged."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> TireWorkloadTask:
@@ -542,9 +547,11 @@ class TireWorkloadEnv(TaskEnv):
     """
 
     make_task = staticmethod(make_task)
+    rig = public_data("rig", RIG_DOC)
 
 
 class TireWorkloadVectorEnv(TaskVectorEnv):
     """Native batched TireWorkload-v0 (see `TireWorkloadEnv` for the task). Same-step autoreset."""
 
     make_task = staticmethod(make_task)
+    rig = public_data("rig", RIG_DOC)

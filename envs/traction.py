@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.car import LongitudinalCar
 from envs.config import (
     VEHICLE_DEFAULTS,
@@ -25,6 +25,7 @@ from envs.config import (
     with_domain,
 )
 from envs.core import rng
+from envs.core.batch import BatchState, batch_field
 from envs.core.constants import GRAVITY
 from envs.core.roads.surfaces import (
     MU_MAX_RANGE,
@@ -38,6 +39,7 @@ from envs.core.roads.surfaces import (
 )
 from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles import longitudinal as lon
+from envs.task import Block, ObservationLayout, StagedTask, public_data
 
 #: Speed scale of the observation [m/s]: the scenarios run between 2 and 20 m/s.
 SPEED_SCALE = 20.0
@@ -68,9 +70,18 @@ DEFAULT_SURFACE_WEIGHTS = (0.1, 0.1, 0.2, 0.2, 0.2, 0.2)
 LOW_MU_SURFACES = ("wet_cobblestone", "snow", "ice")
 
 
-#: Keywords that shape the observation or action space (the car's driven axles): an agent is
-#: scored on an env built with the values it was trained with.
-OBSERVATION_KEYWORDS = ("vehicle", "drive", "vehicle_params")
+#: The observation, A = number of driven axles (set by the car: `vehicle`, `drive`, `vehicle_params`,
+#: which also size the action): an agent is scored on an env built with the values it was trained with.
+OBSERVATION = ObservationLayout(
+    (
+        Block("speed", "vehicle speed V", "m/s", SPEED_SCALE, 5.0),
+        Block("wheel_speed", "wheel speed r·ω of each driven axle", "m/s", SPEED_SCALE, 5.0, "A"),
+        Block("accel", "longitudinal acceleration (accelerometer, mean over the control period)", "m/s²", GRAVITY, 5.0),
+        Block("slip", "slip ratio of each driven axle, from the measured speeds", "–", 1.0, 1.0, "A"),
+        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0, "A"),
+    ),
+    sizes={"A": ("vehicle", "drive", "vehicle_params")},
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -199,17 +210,13 @@ VALIDATORS = {
 
 
 @dataclass
-class SpeedWindow:
+class SpeedWindow(BatchState):
     """Start and end of the metric's speed window for a batch (crossing times interpolated)."""
 
-    t_start: np.ndarray
-    v_start: np.ndarray
-    t_end: np.ndarray
-    v_end: np.ndarray
-
-    @classmethod
-    def empty(cls, n: int) -> "SpeedWindow":
-        return cls(*(np.full(n, np.nan) for _ in range(4)))
+    t_start: np.ndarray = batch_field(fill=np.nan)
+    v_start: np.ndarray = batch_field(fill=np.nan)
+    t_end: np.ndarray = batch_field(fill=np.nan)
+    v_end: np.ndarray = batch_field(fill=np.nan)
 
     def reset(self, index: np.ndarray, speed: np.ndarray, low: float) -> None:
         started = speed >= low
@@ -242,7 +249,19 @@ class SpeedWindow:
         return mean, np.where(reached, t_end - t_start, np.nan)
 
 
-class TractionTask(LongitudinalCar):
+@dataclass
+class Episode(BatchState):
+    """Per-episode state besides the car's: start speed, the last command and the metrics' sums
+    (per wheel position: front, rear)."""
+
+    speed0: np.ndarray = batch_field()
+    last_action: np.ndarray = batch_field(("axles",))
+    sum_force: np.ndarray = batch_field((2,))
+    sum_capacity: np.ndarray = batch_field((2,))
+    peak_slip: np.ndarray = batch_field((2,))
+
+
+class TractionTask(LongitudinalCar, StagedTask):
     """Batched task logic of Traction-v0; the single env is a batch of one.
 
     Owns the physics state (envs.core), the scenario draws, sensors, reward and metrics.
@@ -251,7 +270,7 @@ class TractionTask(LongitudinalCar):
     def __init__(self, num_envs: int, config: dict[str, Any]):
         super().__init__(num_envs, config)
         self.check_drivable("Traction-v0", np.linspace(*config["v_initial"], 9), "v_initial")
-        vehicle = self.vehicle
+        vehicle = self.car
         self.driven_mask = np.asarray(vehicle.driven, dtype=np.float64)
         self.max_steps = int(round(config["duration"] * config["policy_frequency"]))
         self.window = config["speed_window"] or (-np.inf, np.inf)
@@ -271,27 +290,19 @@ class TractionTask(LongitudinalCar):
         self.road = RoadBatch.empty(num_envs, n_patches)
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
-        self.prev_action = np.zeros((num_envs, self.n_axles))
-        self.speed0 = np.zeros(num_envs)
-        self.sum_force = np.zeros((num_envs, 2))
-        self.sum_capacity = np.zeros((num_envs, 2))
-        self.peak_slip = np.zeros((num_envs, 2))
-        self.zero_reward = np.zeros(num_envs)
-        self.car_window = SpeedWindow.empty(num_envs)
+        self.episode = Episode.zeros(num_envs, axles=self.n_axles)
+        self.action_change = np.zeros(num_envs)  # ‖a_t − a_{t−1}‖² of the last step
+        self.car_window = SpeedWindow.zeros(num_envs)
         self.oracle_mean_accel = np.zeros(num_envs)
         self.oracle_time_to_target = np.zeros(num_envs)
-        self.obs = np.zeros((num_envs, 2 + 3 * self.n_axles), dtype=np.float32)
-        self.obs_high = observation_bounds(self.n_axles)
-        self.obs_low = -self.obs_high
+        self.observation_layout = OBSERVATION.resolve(A=self.n_axles)
+        self.obs = self.observation_layout.zeros(num_envs)
         self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
-        self.single_observation_space = observation_space(self.n_axles)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("mean_accel", 1.0)
 
     # ---------------------------------------------------------------- reset
-    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
-        self.streams[index] = rng.seed_states(seeds)
-
     def reset(self, index: np.ndarray) -> None:
         """Draw new episodes for rows `index` from their own streams."""
         cfg = self.config
@@ -314,18 +325,15 @@ class TractionTask(LongitudinalCar):
         self.road.refresh_families()
         speed = rng.draw(cfg["v_initial"], u[:, 1])
         self.state.set_rolling(index, speed, self.arrays.radius)
-        self.speed0[index] = speed
         self.steps[index] = 0
-        self.prev_action[index] = 0.0
-        self.sum_force[index] = 0.0
-        self.sum_capacity[index] = 0.0
-        self.peak_slip[index] = 0.0
+        self.episode.clear(index)
+        self.episode.speed0[index] = speed
         self.car_window.reset(index, speed, self.window[0])
         road = self.road.take(index)
         position = self.state.position[index][:, None] + self.arrays.axle_offset
         self.slip_peak[index] = surface_at(road, position)[..., SLIP_PEAK][:, self.driven]
         self.oracle_mean_accel[index], self.oracle_time_to_target[index] = self._oracle(road, speed)
-        self._observe(index, np.zeros(len(index)), reset=True)
+        self.observe(index, None)
 
     def _oracle(self, road: RoadBatch, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Physical limit of the episodes starting now: (mean accel, time to target).
@@ -339,7 +347,7 @@ class TractionTask(LongitudinalCar):
         dt = duration / n_steps
         n = speed.shape[0]
         ideal = lon.IdealState(np.zeros(n), speed.copy(), np.zeros(n))
-        window = SpeedWindow.empty(n)
+        window = SpeedWindow.zeros(n)
         rows = np.arange(n)
         window.reset(rows, speed, self.window[0])
         windowed = self.config["speed_window"] is not None
@@ -350,35 +358,36 @@ class TractionTask(LongitudinalCar):
                 window.update(np.full(n, k * dt), before, ideal.speed, dt, *self.window)
         return window.result(rows, np.full(n, duration), ideal.speed, speed)
 
-    # ---------------------------------------------------------------- step
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.minimum(np.maximum(action, -1.0), 1.0)
+    # ---------------------------------------------------------------- step stages
+    def advance(self, action: np.ndarray) -> lon.StepRecord:
+        """Motor commands → physics substeps; the speed window's crossing times."""
         # (N, A) → (N, 2): with one driven axle the column broadcasts; the undriven axle's
         # torque limit is zero.
         command = action * self.arrays.torque_max
         speed_prev = self.state.speed
         t_prev = self.steps * self.dt
         record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
-        self.steps += 1
         if self.config["speed_window"] is not None:
             self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, *self.window)
-        # Per-wheel sums; the undriven wheels are masked out at the episode end.
-        self.sum_force += record.tire_force
-        self.sum_capacity += record.mu_max * record.normal_load
-        np.maximum(self.peak_slip, np.abs(record.slip), out=self.peak_slip)
-
-        accel_term = record.mean_accel * (1.0 / GRAVITY)
-        weight = self.config["action_rate_weight"]
-        rate_term = (
-            -weight * np.add.reduce(np.square(action - self.prev_action), axis=1) if weight else self.zero_reward
-        )
-        self.prev_action = action
+        if self.config["action_rate_weight"]:
+            self.action_change = np.add.reduce(np.square(action - self.episode.last_action), axis=1)
+        self.episode.last_action = action
         self.slip_peak = record.slip_peak[:, self.driven_columns]
-        self._observe(slice(None), record.mean_accel)
-        truncated = self.steps >= self.max_steps
-        parts = {"reward_accel": accel_term, "reward_action_rate": rate_term}
-        return self.obs, accel_term + rate_term, np.zeros_like(truncated), truncated, parts
+        return record
+
+    def reward_terms(self, action: np.ndarray, record: lon.StepRecord) -> dict[str, np.ndarray]:
+        weight = self.config["action_rate_weight"]
+        return {
+            "reward_accel": record.mean_accel * (1.0 / GRAVITY),
+            "reward_action_rate": -weight * self.action_change if weight else np.zeros(self.num_envs),
+        }
+
+    def accumulate(self, record: lon.StepRecord) -> None:
+        """Per-wheel sums; the undriven wheels are masked out at the episode end."""
+        episode = self.episode
+        episode.sum_force += record.tire_force
+        episode.sum_capacity += record.mu_max * record.normal_load
+        np.maximum(episode.peak_slip, np.abs(record.slip), out=episode.peak_slip)
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period and, privileged, the true peak slip per axle."""
@@ -389,47 +398,43 @@ class TractionTask(LongitudinalCar):
 
         return render_frame(self, i)
 
-    def _observe(self, index: Any, accel: np.ndarray, reset: bool = False) -> None:
-        """Sensors → scaled observation rows (speeds, accelerometer, slips, previous action).
-
-        Noise is drawn for all rows on steps; the observation returned by reset is noise-free.
-        """
+    def observe(self, index: Any, record: lon.StepRecord | None) -> None:
+        """Sensors → scaled observation rows. Noise is drawn for all rows on steps; the
+        observation returned by reset (record None) is noise-free."""
+        reset = record is None
+        accel = np.zeros(len(index)) if reset else record.mean_accel
         speed, wheel, accel, self.streams = self.sensors(index, accel, self.streams, reset)
-        n = self.n_axles
-        obs = self.obs
-        obs[index, 0] = speed / SPEED_SCALE
-        obs[index, 1 : 1 + n] = wheel / SPEED_SCALE
-        obs[index, 1 + n] = accel / GRAVITY
-        obs[index, 2 + n : 2 + 2 * n] = slip_ratio(wheel, speed[:, None])
-        obs[index, 2 + 2 * n :] = self.prev_action[index]
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, self.obs_low, out=obs)
+        self.observation_layout.write(
+            self.obs,
+            index,
+            speed=speed,
+            wheel_speed=wheel,
+            accel=accel,
+            slip=slip_ratio(wheel, speed[:, None]),
+            previous_action=self.episode.last_action[index],
+        )
 
     # ---------------------------------------------------------------- metrics
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics in physical units for rows `index` (episode end)."""
         t = self.steps[index] * self.dt
-        mean, time_to = self.car_window.result(index, t, self.state.speed[index], self.speed0[index])
+        episode = self.episode.take(index)
+        mean, time_to = self.car_window.result(index, t, self.state.speed[index], episode.speed0)
         ideal_mean = self.oracle_mean_accel[index]
         return {
             "mean_accel": mean,
             "time_to_target": time_to,
-            "traction_efficiency": (self.sum_force[index] @ self.driven_mask)
-            / np.maximum(self.sum_capacity[index] @ self.driven_mask, 1e-9),
-            "peak_slip": np.max(self.peak_slip[index] * self.driven_mask, axis=1),
+            "traction_efficiency": (episode.sum_force @ self.driven_mask)
+            / np.maximum(episode.sum_capacity @ self.driven_mask, 1e-9),
+            "peak_slip": np.max(episode.peak_slip * self.driven_mask, axis=1),
             "oracle_mean_accel": ideal_mean,
             "oracle_time_to_target": self.oracle_time_to_target[index],
             "limit_ratio": mean / np.where(np.abs(ideal_mean) > 1e-9, ideal_mean, np.nan),
         }
 
 
-def observation_bounds(n_axles: int) -> np.ndarray:
-    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
-    return np.array([5.0] * (1 + n_axles) + [5.0] + [1.0] * (2 * n_axles), dtype=np.float32)
-
-
-def observation_space(n_axles: int) -> spaces.Box:
-    return box(observation_bounds(n_axles))
+#: What `env.car` is: the car's public data, what its engineer knows (not privileged).
+CAR_DOC = "The car (VehicleParams): mass, geometry, motors, driven axles; public, not privileged."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> TractionTask:
@@ -470,15 +475,16 @@ class TractionEnv(TaskEnv):
     ## Observation Space
 
     `Box(-high, high, (2 + 3A,), float32)`, clipped to the bounds below; what the car's sensors
-    give (optional Gaussian noise), never the surface:
+    give (optional Gaussian noise), never the surface. The blocks in vector order (an entry is the
+    physical value divided by its scaling; `env.observation_layout.decode(obs)` gives the values back by name):
 
-    | Index        | Observation                                   | Unit  | Scaling | Bound |
-    |--------------|-----------------------------------------------|-------|---------|-------|
-    | 0            | vehicle speed V                               | m/s   | / 20    | ±5    |
-    | 1 … A        | wheel speed r·ω of each driven axle           | m/s   | / 20    | ±5    |
-    | A + 1        | longitudinal acceleration (accelerometer, mean over the control period) | m/s² | / 9.81 | ±5 |
-    | A + 2 … 2A+1 | slip ratio of each driven axle, from the measured speeds | –  | 1 | ±1 |
-    | 2A + 2 … 3A+1| previous (clipped) action                     | –     | 1       | ±1    |
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | vehicle speed V | `speed` | 1 | m/s | / 20 | ±5 |
+    | wheel speed r·ω of each driven axle | `wheel_speed` | A | m/s | / 20 | ±5 |
+    | longitudinal acceleration (accelerometer, mean over the control period) | `accel` | 1 | m/s² | / 9.81 | ±5 |
+    | slip ratio of each driven axle, from the measured speeds | `slip` | A | – | 1 | ±1 |
+    | previous (clipped) action | `previous_action` | A | – | 1 | ±1 |
 
     Rates. Control and physics run at 500 Hz by default (2 ms), not a 10 ms period (docs/design.md#traction-v0):
     the thesis' SRC gains (double pole at 15 rad/s on the adhesion inertia) make the loop
@@ -561,9 +567,11 @@ class TractionEnv(TaskEnv):
     """
 
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)
 
 
 class TractionVectorEnv(TaskVectorEnv):
     """Native batched Traction-v0 (see `TractionEnv` for the task). Same-step autoreset."""
 
     make_task = staticmethod(make_task)
+    car = public_data("car", CAR_DOC)

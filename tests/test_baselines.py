@@ -75,7 +75,7 @@ def test_baselines_are_batched_and_registered():
 def test_src_gains_follow_pole_placement():
     env = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point")
     src = SlipRatioControl(env, natural_frequency=15.0)
-    v = env.vehicle
+    v = env.car
     # Closed loop of the PI with the nominal wheel model (J_n / r) dV_w/dt = T / r, J_n the
     # adhesion inertia J_w + (M/4) r² (1 − λ*): J_n/r s² + K_p s + K_i = 0 → double pole −15.
     nominal = np.asarray(v.wheel_inertia) + v.mass / 4 * v.wheel_radius**2 * (1 - 0.16)

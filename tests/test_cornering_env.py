@@ -99,7 +99,7 @@ def test_oracle_is_the_friction_circle_limit_on_the_arc():
     env = CorneringEnv(scenario="braking")
     env.reset(seed=0)
     m = env.unwrapped.task
-    vehicle = m.vehicle
+    vehicle = m.car
     resistance = tuple(value / vehicle.mass for value in vehicle.drag)
     arc = (np.array([6.0]), np.array([15.0]), np.array([0.35]), np.array([15.0 * np.pi / 6]), np.array([True]))
     limit = arc_limit(*arc, resistance, 0.5, 1e-5)

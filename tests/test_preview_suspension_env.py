@@ -70,9 +70,9 @@ def test_rear_wheel_follows_the_front_track_a_wheelbase_later():
     from envs.preview_suspension import ROAD_DX
 
     t = np.array([[3.0]])
-    delay = task.tractor.wheelbase / task.speed[0]
+    delay = task.tractor_params.wheelbase / task.speed[0]
     front = profile_at(task.heights, ROAD_DX, task.start + task.speed[0] * (t - delay))[0]
-    rear = profile_at(task.heights, ROAD_DX, task.start + task.speed[0] * t - task.tractor.wheelbase)[0]
+    rear = profile_at(task.heights, ROAD_DX, task.start + task.speed[0] * t - task.tractor_params.wheelbase)[0]
     assert rear[0, 0] == pytest.approx(front[0, 0], abs=1e-12)
 
 
@@ -82,7 +82,7 @@ def test_observation_decodes_to_the_physical_signals():
     for _ in range(37):
         obs, *_ = env.step(np.array([0.3]))
     task = env.unwrapped.task
-    signals = decode_observation(obs[None, :], task.vehicle)
+    signals = decode_observation(obs[None, :], task.tractor)
     assert signals["deflection"][0] == pytest.approx(task.last["compression"][0, 0], rel=1e-6, abs=1e-9)
     assert signals["speed"][0] == pytest.approx(task.speed[0], rel=1e-6)
     assert signals["previous_action"][0] == pytest.approx(0.3)
@@ -193,7 +193,7 @@ def test_no_nan_at_the_parameter_edges(spring, edge, seed):
         obs, reward, _, truncated, info = env.step(rng.choice([-1.0, 1.0], 1))
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
         assert all(np.all(np.isfinite(a)) for a in task.state.arrays())
-    assert info["episode_metrics"]["max_deflection"] < task.tractor.travel + 0.05
+    assert info["episode_metrics"]["max_deflection"] < task.tractor_params.travel + 0.05
     assert info["episode_metrics"]["max_damper_power"] <= 0.0
 
 

@@ -62,7 +62,7 @@ def test_wheel_spin_up_follows_the_rotational_dynamics():
     )
     env.reset(seed=0)
     task = env.unwrapped.task
-    rig = task.vehicle
+    rig = task.rig
     for _ in range(20):
         wheel_before = task.state.wheel_speed[0]
         torque_before = task.state.motor_torque[0]
@@ -83,10 +83,10 @@ def test_steering_is_rate_and_range_limited():
     env.reset(seed=0)
     task = env.unwrapped.task
     env.step(np.array([0.0, 1.0]))
-    assert task.state.slip_angle[0] == pytest.approx(task.vehicle.steer_rate_max * env.unwrapped.dt)
+    assert task.state.slip_angle[0] == pytest.approx(task.rig.steer_rate_max * env.unwrapped.dt)
     for _ in range(400):
         obs, *_ = env.step(np.array([0.0, 5.0]))  # clipped to +1
-    assert task.state.slip_angle[0] == pytest.approx(task.vehicle.slip_angle_max)
+    assert task.state.slip_angle[0] == pytest.approx(task.rig.slip_angle_max)
     assert obs[3] == pytest.approx(1.0) and obs[4] == pytest.approx(0.0)
 
 
@@ -120,7 +120,7 @@ def test_slip_angle_task_follows_the_corner_and_penalises_the_wrong_direction():
         obs, reward, _, _, info = env.step(np.array([-0.3]))  # braking in a traction corner
     t = 250 * env.unwrapped.dt
     assert task.state.slip_angle[0] == pytest.approx(peak * np.sin(np.pi * t / 1.0) ** 2)
-    assert obs[3] == pytest.approx(task.state.slip_angle[0] / task.vehicle.slip_angle_max, rel=1e-6)
+    assert obs[3] == pytest.approx(task.state.slip_angle[0] / task.rig.slip_angle_max, rel=1e-6)
     assert info["reward_wrong_direction"] < 0 and reward < info["reward_force"]
     _, info = episode(env, np.array([-0.3]), seed=1)
     m = info["episode_metrics"]

@@ -89,7 +89,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     if len(trail) > 1:
         pygame.draw.lines(surface, (250, 120, 40), False, [surface.pos2pix(x, y) for x, y in trail], 2)
     car = Vehicle(road, position, float(state.heading[i]), float(task.speed[i]))
-    car.LENGTH, car.WIDTH = task.vehicle.wheelbase + 1.0, task.vehicle.track_front + 0.2
+    car.LENGTH, car.WIDTH = task.car.wheelbase + 1.0, task.car.track_front + 0.2
     VehicleGraphics.display(car, surface, offscreen=True)
     canvas = pygame.transform.flip(surface, False, True)
     _draw_friction_circles(canvas, task, i)

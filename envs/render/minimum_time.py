@@ -33,7 +33,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     slips = slip_ratio(wheel_speed, np.full(2, speed))
     top = 1.05 * max(true_mu.max(), prior_mu.max())
     ax_road.add_patch(
-        Rectangle((x - task.vehicle.l_rear - 0.4, 0.8 * top), task.vehicle.wheelbase + 0.8, 0.12 * top, color="0.2")
+        Rectangle((x - task.car.l_rear - 0.4, 0.8 * top), task.car.wheelbase + 0.8, 0.12 * top, color="0.2")
     )
     for j, offset in enumerate(task.arrays.axle_offset):
         # Markers stay round whatever the axes' aspect.

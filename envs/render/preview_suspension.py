@@ -23,7 +23,7 @@ WHEEL_RADIUS = (0.55, 0.85)  # drawn front and rear wheel radii [m]
 
 def render_frame(task: Any, i: int) -> np.ndarray:
     """One frame (H, W, 3) uint8 of sub-env i of a `PreviewSuspensionTask`."""
-    tractor = task.tractor
+    tractor = task.tractor_params
     x_front = float(task.front_position()[i])
     x_rear = x_front - tractor.wheelbase
     fig, (ax_side, ax_valve) = plt.subplots(2, 1, figsize=(7.2, 5.0), gridspec_kw={"height_ratios": [3, 1]})

@@ -32,8 +32,8 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     grid = np.linspace(x - VIEW_BEHIND, x + VIEW_AHEAD, 200)
     mu = surface_at(road, grid[None, :])[0, :, MU_MAX]
     ax_road.imshow(mu[None, :], extent=(grid[0], grid[-1], -1.0, 1.0), aspect="auto", cmap="RdYlGn", vmin=0.0, vmax=1.3)
-    length = task.vehicle.wheelbase + 1.0
-    ax_road.add_patch(Rectangle((x - task.vehicle.l_rear - 0.5, -0.35), length, 0.7, color="0.2", alpha=0.8))
+    length = task.car.wheelbase + 1.0
+    ax_road.add_patch(Rectangle((x - task.car.l_rear - 0.5, -0.35), length, 0.7, color="0.2", alpha=0.8))
     wheel_speed = task.arrays.radius * task.state.wheel_speed[i]
     slips = slip_ratio(wheel_speed, np.full(2, task.state.speed[i]))
     for j, offset in enumerate(task.arrays.axle_offset):
