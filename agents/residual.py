@@ -34,7 +34,8 @@ class ResidualSpec:
     def check(self, env_id: str) -> None:
         if self.baseline not in baseline_names(env_id):
             raise ValueError(
-                f"residual baseline {self.baseline!r} is not a baseline of {env_id}; choose from {baseline_names(env_id)}"
+                f"residual baseline {self.baseline!r} is not a baseline of {env_id}; "
+                f"choose from {baseline_names(env_id)}"
             )
         if not 0.0 < self.scale <= 2.0:
             raise ValueError(f"residual scale {self.scale!r} is invalid: expected a number in (0, 2]")

@@ -161,7 +161,9 @@ def markdown(board: Scoreboard) -> str:
     own = [m for m in board.metric_names if not m.startswith("oracle_")]
     oracle = [m for m in board.metric_names if m.startswith("oracle_")]
     lines = [
-        f"## {board.env_id} — scenario `{board.scenario}`, {board.episodes} episode{'s' if board.episodes != 1 else ''}, seeds {board.seed}…{board.seed + board.episodes - 1}",
+        f"## {board.env_id} — scenario `{board.scenario}`, {board.episodes} "
+        f"episode{'s' if board.episodes != 1 else ''}, "
+        f"seeds {board.seed}…{board.seed + board.episodes - 1}",
         "",
         "| controller | " + " | ".join(own + ["return"]) + " |",
         "|---" * (len(own) + 2) + "|",
@@ -199,7 +201,8 @@ def paired_comparison(board: Scoreboard) -> list[str]:
     reference = max(open_scores, key=lambda s: sense * np.nanmean(s.result.metrics[metric]))
     base = reference.result.metrics[metric]
     lines = [
-        f"Paired {metric} difference to `{reference.controller}` ({'higher' if sense > 0 else 'lower'} is better; same episodes; 95 % interval of the mean, episodes better / worse):",
+        f"Paired {metric} difference to `{reference.controller}` ({'higher' if sense > 0 else 'lower'} is better; "
+        "same episodes; 95 % interval of the mean, episodes better / worse):",
         "",
         "| controller | mean difference | 95 % interval | better | worse |",
         "|---|---|---|---|---|",
@@ -215,7 +218,8 @@ def paired_comparison(board: Scoreboard) -> list[str]:
         else:
             interval = "— (one episode)"
         lines.append(
-            f"| {score.controller} | {diff.mean():+.4f} | {interval} | {int((sense * diff > 1e-9).sum())} | {int((sense * diff < -1e-9).sum())} |"
+            f"| {score.controller} | {diff.mean():+.4f} | {interval} | {int((sense * diff > 1e-9).sum())} "
+            f"| {int((sense * diff < -1e-9).sum())} |"
         )
     return lines
 

@@ -26,18 +26,12 @@ import gymnasium as gym
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import envs  # noqa: E402,F401
+import envs  # noqa: E402
 
 ENV_ID = "chassis/Traction-v0"
-#: Native batch sizes measured per env (MinimumTime's first reset generates N × pool episodes).
-SIZES = {
-    "chassis/Traction-v0": (1, 64, 1024, 4096),
-    "chassis/MinimumTime-v0": (1, 64, 1024),
-    "chassis/TireWorkload-v0": (1, 64, 1024),
-    "chassis/StickSlip-v0": (1, 64, 1024),
-    "chassis/PreviewSuspension-v0": (1, 64, 1024),
-    "chassis/Cornering-v0": (1, 64, 1024),
-}
+#: Native batch sizes measured per env: every registered env at 1, 64 and 1024 (MinimumTime's first
+#: reset generates N × pool episodes), Traction-v0 also at 4096.
+SIZES = {**dict.fromkeys(envs.ENVIRONMENTS, (1, 64, 1024)), "chassis/Traction-v0": (1, 64, 1024, 4096)}
 #: What a reset generates per episode, for the envs whose episodes cost more than a draw.
 GENERATION = {
     "chassis/MinimumTime-v0": "estimation run + oracle, N=64 pool",
@@ -117,7 +111,8 @@ def main() -> None:
     env_id = args.env
     sizes = SIZES[env_id]
     print(
-        f"{env_id} — machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, numpy {np.__version__}, python {platform.python_version()}"
+        f"{env_id} — machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
+        f"numpy {np.__version__}, python {platform.python_version()}"
     )
     rows = [("single env (gym.make)", time_single(env_id, args.seconds))]
     native = {n: time_vector(env_id, n, args.seconds) for n in sizes}
@@ -137,7 +132,8 @@ def main() -> None:
     print(f"| single env absolute | {single:,.0f} steps/s | ≥ 10,000 (floor 5,000) |")
     if env_id in GENERATION:
         print(
-            f"| episode generation ({GENERATION[env_id]}) | {1e3 * time_episode_generation(env_id):.1f} ms per episode | – |"
+            f"| episode generation ({GENERATION[env_id]}) "
+            f"| {1e3 * time_episode_generation(env_id):.1f} ms per episode | – |"
         )
 
 

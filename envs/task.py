@@ -147,9 +147,15 @@ class ObservationLayout:
     gives a layout whose widths and scales are numbers, which builds and decodes observations.
     """
 
-    def __init__(self, blocks: tuple[Block, ...], sizes: dict[str, tuple[str, ...]] | None = None):
+    def __init__(
+        self,
+        blocks: tuple[Block, ...],
+        sizes: dict[str, tuple[str, ...]] | None = None,
+        vectors: frozenset = frozenset(),
+    ):
         self.blocks = blocks
         self.sizes = dict(sizes or {})
+        self.vectors = vectors  # blocks of symbolic width: decoded as (N, width) even when width is 1
         names = [block.name for block in blocks]
         if len(set(names)) != len(names):
             raise ValueError(f"observation blocks must have distinct names: {names}")
@@ -182,7 +188,8 @@ class ObservationLayout:
         blocks = tuple(
             Block(b.name, b.meaning, b.unit, number(b.scale), b.bound, int(number(b.width))) for b in self.blocks
         )
-        return ObservationLayout(tuple(b for b in blocks if b.width > 0))  # width 0: a block switched off
+        vectors = frozenset(b.name for b in self.blocks if isinstance(b.width, str))
+        return ObservationLayout(tuple(b for b in blocks if b.width > 0), vectors=vectors)  # width 0: switched off
 
     def _resolve_slices(self) -> None:
         start = 0
@@ -224,7 +231,8 @@ class ObservationLayout:
             obs[index] = np.clip(obs[index], self.low, self.high)
 
     def decode(self, obs: np.ndarray) -> Arrays:
-        """Observations (N, size) → {block: physical values}, (N,) for width 1, (N, width) otherwise."""
+        """Observations (N, size) → {block: physical values}: (N,) for a block of width 1, (N, width) for
+        the others and for every block of symbolic width (an A-axle block stays (N, A) when A = 1)."""
         obs = np.asarray(obs, dtype=np.float64)
         out = {}
         for block in self.blocks:
@@ -233,7 +241,7 @@ class ObservationLayout:
                 part = block.scale.decode(part)
             elif block.scale != 1.0:
                 part = part * block.scale
-            out[block.name] = part[:, 0] if block.width == 1 else part
+            out[block.name] = part[:, 0] if block.width == 1 and block.name not in self.vectors else part
         return out
 
     def table(self) -> str:

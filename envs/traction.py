@@ -76,7 +76,7 @@ OBSERVATION = ObservationLayout(
     (
         Block("speed", "vehicle speed V", "m/s", SPEED_SCALE, 5.0),
         Block("wheel_speed", "wheel speed r·ω of each driven axle", "m/s", SPEED_SCALE, 5.0, "A"),
-        Block("accel", "longitudinal acceleration (accelerometer, mean over the control period)", "m/s²", GRAVITY, 5.0),
+        Block("accel", "longitudinal acceleration (accelerometer, mean over the period)", "m/s²", GRAVITY, 5.0),
         Block("slip", "slip ratio of each driven axle, from the measured speeds", "–", 1.0, 1.0, "A"),
         Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0, "A"),
     ),
@@ -136,12 +136,14 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     window, v_initial = config["speed_window"], config["v_initial"]
     if window is not None and v_initial[1] >= window[1]:
         raise ValueError(
-            f"Traction-v0: v_initial={kwargs.get('v_initial', v_initial)!r} is invalid: it must stay below the speed_window's v_high {window[1]}"
+            f"Traction-v0: v_initial={kwargs.get('v_initial', v_initial)!r} is invalid: "
+            f"it must stay below the speed_window's v_high {window[1]}"
         )
     check_rates("Traction-v0", config)
     if round(config["duration"] * config["policy_frequency"]) < 1:
         raise ValueError(
-            f"Traction-v0: duration={config['duration']} is invalid: shorter than one control period 1/{config['policy_frequency']} s"
+            f"Traction-v0: duration={config['duration']} is invalid: "
+            f"shorter than one control period 1/{config['policy_frequency']} s"
         )
     return config
 

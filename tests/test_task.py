@@ -42,6 +42,7 @@ def test_a_resolved_layout_writes_scaled_clipped_rows_and_decodes_them_back():
 def test_writing_rows_leaves_the_others_and_a_missing_block_is_refused():
     layout = LAYOUT.resolve(A=1, F=0, S=1.0)
     assert [b.name for b in layout.blocks] == ["speed", "wheel", "error"]  # width 0 switches a block off
+    assert layout.decode(layout.zeros(2))["wheel"].shape == (2, 1)  # symbolic width A = 1 stays a column
     obs = np.full((3, layout.size), 0.25, dtype=np.float32)
     layout.write(obs, np.array([1]), speed=np.array([20.0]), wheel=np.array([[40.0]]), error=np.zeros(1))
     assert obs[1].tolist() == [1.0, 2.0, 0.0] and obs[0].tolist() == obs[2].tolist() == [0.25] * 3

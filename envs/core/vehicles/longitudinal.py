@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
 from envs.core.constants import GRAVITY
 from envs.core.roads.surfaces import MU_MAX, SLIP_PEAK, RoadBatch, friction_coefficient, surface_at
 from envs.core.tires.curves import slip_ratio_and_slope
@@ -81,17 +82,13 @@ class VehicleArrays:
 
 
 @dataclass
-class LongitudinalState:
-    """Mutable batch state; `step` updates it in place."""
+class LongitudinalState(BatchState):
+    """Mutable batch state; `step` updates it in place. Wheel columns: front, rear axle."""
 
-    position: np.ndarray
-    speed: np.ndarray
-    wheel_speed: np.ndarray
-    motor_torque: np.ndarray
-
-    @classmethod
-    def zeros(cls, num_envs: int) -> "LongitudinalState":
-        return cls(np.zeros(num_envs), np.zeros(num_envs), np.zeros((num_envs, 2)), np.zeros((num_envs, 2)))
+    position: np.ndarray = batch_field()
+    speed: np.ndarray = batch_field()
+    wheel_speed: np.ndarray = batch_field((2,))
+    motor_torque: np.ndarray = batch_field((2,))
 
     def set_rolling(self, index: np.ndarray, speed: np.ndarray, radius: float) -> None:
         """Start rows `index` at `speed` with free-rolling wheels and zero torque."""
@@ -216,20 +213,16 @@ def step(
 
 
 @dataclass
-class IdealState:
+class IdealState(BatchState):
     """Point-mass car of the physical limit (the oracle).
 
     position, speed: (N,); total_force: (N,) last total tire force, the warm start of the
     load-transfer fixed point.
     """
 
-    position: np.ndarray
-    speed: np.ndarray
-    total_force: np.ndarray
-
-    @classmethod
-    def zeros(cls, num_envs: int) -> "IdealState":
-        return cls(np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs))
+    position: np.ndarray = batch_field()
+    speed: np.ndarray = batch_field()
+    total_force: np.ndarray = batch_field()
 
 
 def ideal_acceleration(ideal: IdealState, road: RoadBatch, v: VehicleArrays) -> np.ndarray:
