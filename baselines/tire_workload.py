@@ -23,7 +23,6 @@ import numpy as np
 from envs.core.control.slip_control import pi_torque, pole_placement_gains
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle, optimal_slip_pair
 from envs.core.tires.curves import wheel_speed_for_slip
-from envs.tire_workload import SPEED_SCALE
 
 
 class LambdaMethod:
@@ -52,6 +51,7 @@ class LambdaMethod:
         rig = env.rig
         self.rig = rig
         self.dt = env.dt
+        self.observation = env.observation_layout
         self.steered = env.config["task"] == "direction"
         low, high = env.config["lambda_p0"]
         self.lambda_p0 = 0.5 * (low + high) if lambda_p0 is None else float(lambda_p0)
@@ -67,22 +67,25 @@ class LambdaMethod:
     def episode_done(self, done: np.ndarray) -> None:
         self.integral[done] = 0.0
 
-    def targets(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-        """(λ*, α*) for the observed direction (or the corner's measured slip angle)."""
+    def targets(self, measured: dict[str, np.ndarray], info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+        """(λ*, α*) for the observed direction (or the corner's measured slip angle); `measured` is
+        the decoded observation (`env.observation_layout.decode`)."""
+        direction = measured["force_direction"]
         if self.steered:
-            theta = np.arctan2(obs[:, 7], obs[:, 6])
+            theta = np.arctan2(direction[:, 1], direction[:, 0])
             return optimal_slip_pair(theta, self.lambda_p0)
-        alpha = obs[:, 3] * self.rig.slip_angle_max
-        return lambda_method_slip_for_angle(alpha, self.lambda_p0, obs[:, 6] < 0.0), alpha
+        alpha = measured["slip_angle"]
+        return lambda_method_slip_for_angle(alpha, self.lambda_p0, direction[:, 0] < 0.0), alpha
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        slip_target, alpha_target = self.targets(obs, info)
-        speed, wheel = obs[:, 0] * SPEED_SCALE, obs[:, 1] * SPEED_SCALE
+        measured = self.observation.decode(obs)
+        slip_target, alpha_target = self.targets(measured, info)
+        speed, wheel = measured["speed"], measured["wheel_speed"]
         error = wheel_speed_for_slip(speed, slip_target) - wheel
         torque, self.integral = pi_torque(error, self.integral, self.kp, self.ki, self.dt, self.rig.torque_max)
         if not self.steered:
             return (torque / self.rig.torque_max)[:, None]
-        alpha = obs[:, 3] * self.rig.slip_angle_max
+        alpha = measured["slip_angle"]
         rate = np.clip(self.steer_gain * (alpha_target - alpha) / self.rig.steer_rate_max, -1.0, 1.0)
         return np.stack([torque / self.rig.torque_max, rate], axis=1)
 
@@ -95,9 +98,9 @@ class FixedSlip(LambdaMethod):
 
     name = "fixed_slip"
 
-    def targets(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-        _, alpha_target = super().targets(obs, info)
-        forward = obs[:, 6] > 1e-6
+    def targets(self, measured: dict[str, np.ndarray], info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+        _, alpha_target = super().targets(measured, info)
+        forward = measured["force_direction"][:, 0] > 1e-6
         return np.where(forward, self.lambda_p0, -self.lambda_p0), alpha_target
 
 
@@ -112,8 +115,7 @@ class OptimalPair(LambdaMethod):
     name = "optimal_pair"
     privileged = True
 
-    def targets(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-        n = obs.shape[0]
-        return np.asarray(info["oracle_slip_target"]).reshape(n), np.asarray(info["oracle_slip_angle_target"]).reshape(
-            n
-        )
+    def targets(self, measured: dict[str, np.ndarray], info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+        n = measured["speed"].shape[0]
+        slip, alpha = info["oracle_slip_target"], info["oracle_slip_angle_target"]
+        return np.asarray(slip).reshape(n), np.asarray(alpha).reshape(n)

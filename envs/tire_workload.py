@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import check_memory, check_rates, choice, number, number_or_range, resolve_config
 from envs.core import rng
-from envs.core.plants.tire_rig import RigParams, RigState, rig_step, steering_path
+from envs.core.batch import BatchState, batch_field
+from envs.core.plants.tire_rig import RigParams, RigRecord, RigState, rig_step, steering_path
 from envs.core.tires.combined_slip import (
     TIRE_MODELS,
     TireParams,
@@ -21,7 +23,7 @@ from envs.core.tires.combined_slip import (
     workload,
 )
 from envs.core.tires.curves import slip_ratio
-from envs.task import public_data
+from envs.task import Block, ObservationLayout, StagedTask, public_data
 
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
@@ -44,10 +46,26 @@ METRICS = (
     "limit_ratio",
 )
 
-
-#: Keywords that shape the observation or action space (the slip_angle task commands the torque
-#: only): an agent is scored on an env built with the values it was trained with.
-OBSERVATION_KEYWORDS = ("task",)
+#: The observation (never μmax, λp0 or φ). α_max = `slip_angle_max` and α̇_max = `steer_rate_max` scale the
+#: slip angle and its rate. U, the action's width (2 in the `direction` task: torque and steering rate; 1 in
+#: `slip_angle`: torque), is set by `task` and is no block's width (the previous action stays 2 wide): it is
+#: declared so that `task` counts among the keywords that shape the spaces. An agent is scored on an env
+#: built with the values it was trained with.
+OBSERVATION = ObservationLayout(
+    (
+        Block("speed", "ground speed V (measured)", "m/s", SPEED_SCALE, 5.0),
+        Block("wheel_speed", "wheel rim speed V_w = rω (measured)", "m/s", SPEED_SCALE, 5.0),
+        Block("slip", "slip ratio λ from the measured speeds", "–", 1.0, 1.0),
+        Block("slip_angle", "slip angle α (measured)", "rad", "α_max", 1.0),
+        Block("slip_angle_rate", "slip-angle rate (last step's, or the corner's)", "rad/s", "α̇_max", 5.0),
+        Block("normal_load", "normal load N", "N", LOAD_SCALE, 5.0),
+        Block(
+            "force_direction", "`direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0", "–", 1.0, 1.0, 2
+        ),
+        Block("previous_action", "previous (clipped) action; the second entry is 0 in `slip_angle`", "–", 1.0, 1.0, 2),
+    ),
+    sizes={"U": ("task",), "α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",)},
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -168,12 +186,47 @@ def rig_from_config(config: dict[str, Any]) -> RigParams:
     )
 
 
-def observation_bounds() -> np.ndarray:
-    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
-    return np.array([5.0, 5.0, 1.0, 1.0, 5.0, 5.0, 1.0, 1.0, 1.0, 1.0], dtype=np.float32)
+@dataclass
+class Conditions(BatchState):
+    """What each episode draws: the rig's operating point and the task's target."""
+
+    speed: np.ndarray = batch_field()  # ground speed V [m/s]
+    normal_load: np.ndarray = batch_field()  # N [N]
+    theta: np.ndarray = batch_field()  # wanted force direction θ [rad] (`direction`)
+    forward: np.ndarray = batch_field(fill=True, dtype=bool)  # traction (else braking) corner (`slip_angle`)
+    alpha_peak: np.ndarray = batch_field()  # the corner's signed peak slip angle [rad] (`slip_angle`)
 
 
-class TireWorkloadTask:
+@dataclass
+class Episode(BatchState):
+    """Per-episode state besides the rig's, zero at reset: the slip-angle rate, the previous
+    action, the last step's forces (f = F/N) and the steady part's metric sums and peak."""
+
+    slip_angle_rate: np.ndarray = batch_field()
+    previous_action: np.ndarray = batch_field((2,))
+    fx: np.ndarray = batch_field()
+    fy: np.ndarray = batch_field()
+    sum_workload: np.ndarray = batch_field()
+    sum_directed_workload: np.ndarray = batch_field()
+    sum_direction_error: np.ndarray = batch_field()
+    sum_fx: np.ndarray = batch_field()  # of f_x / μmax
+    sum_fy: np.ndarray = batch_field()  # of f_y / μmax
+    peak_abs_slip: np.ndarray = batch_field()
+
+
+@dataclass
+class Oracle(BatchState):
+    """The physical limit of each episode, solved at reset: its directed workload; `direction`:
+    the optimal (λ, α); `slip_angle`: the best λ and workload at ORACLE_NODES slip angles 0 … |α_peak|."""
+
+    directed_workload: np.ndarray = batch_field()
+    slip: np.ndarray = batch_field()
+    slip_angle: np.ndarray = batch_field()
+    node_slip: np.ndarray = batch_field((ORACLE_NODES,))
+    node_workload: np.ndarray = batch_field((ORACLE_NODES,))
+
+
+class TireWorkloadTask(StagedTask):
     """Batched task logic of TireWorkload-v0; the single env is a batch of one."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
@@ -182,6 +235,7 @@ class TireWorkloadTask:
         self.rig = rig_from_config(config)
         self.model = config["tire_model"]
         self.steered = config["task"] == "direction"
+        self.n_actions = 2 if self.steered else 1
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         keys = ("simulation_frequency", "policy_frequency")
@@ -194,58 +248,43 @@ class TireWorkloadTask:
         self.state = RigState.zeros(num_envs)
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
-        zeros = lambda: np.zeros(num_envs)  # noqa: E731
-        self.speed, self.load, self.theta, self.forward = zeros(), zeros(), zeros(), np.ones(num_envs, dtype=bool)
-        self.alpha_peak, self.alpha_rate = zeros(), zeros()
-        self.tire = TireParams(zeros(), zeros(), zeros())
-        self.prev_action = np.zeros((num_envs, 2))
-        self.last = (zeros(), zeros())  # (f_x, f_y) of the last step
-        self.sums = {key: zeros() for key in ("eta", "directed", "error", "fx", "fy")}
-        self.peak_slip = zeros()
-        self.oracle_value = zeros()
-        self.oracle_pair = (zeros(), zeros())
-        self.oracle_table = (np.zeros((num_envs, ORACLE_NODES)), np.zeros((num_envs, ORACLE_NODES)))
-        self.obs = np.zeros((num_envs, 10), dtype=np.float32)
-        self.obs_high = observation_bounds()
-        self.single_action_space = spaces.Box(-1.0, 1.0, (2 if self.steered else 1,), np.float32)
-        self.single_observation_space = box(self.obs_high)
+        self.conditions = Conditions.zeros(num_envs)
+        self.tire = TireParams(np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs))
+        self.episode = Episode.zeros(num_envs)
+        self.oracle = Oracle.zeros(num_envs)
+        scales = {"α_max": self.rig.slip_angle_max, "α̇_max": self.rig.steer_rate_max}
+        self.observation_layout = OBSERVATION.resolve(U=self.n_actions, **scales)
+        self.obs = self.observation_layout.zeros(num_envs)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_actions,), np.float32)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("directed_workload", 1.0)
 
     # ---------------------------------------------------------------- reset
-    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
-        self.streams[index] = rng.seed_states(seeds)
-
     def reset(self, index: np.ndarray) -> None:
         """Draw new episodes for rows `index` from their own streams; solve their oracles."""
         cfg = self.config
         self.streams[index], u = rng.uniform(self.streams[index], RESET_DRAWS)
-        self.theta[index] = np.deg2rad(rng.draw(cfg["theta_deg"], u[:, 0]))
-        self.forward[index] = (u[:, 1] < 0.5) if cfg["direction"] == "random" else cfg["direction"] == "traction"
-        self.alpha_peak[index] = rng.draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
-        self.speed[index] = rng.draw(cfg["speed"], u[:, 4])
-        self.load[index] = rng.draw(cfg["normal_load"], u[:, 5])
+        drawn = self.conditions
+        drawn.theta[index] = np.deg2rad(rng.draw(cfg["theta_deg"], u[:, 0]))
+        drawn.forward[index] = (u[:, 1] < 0.5) if cfg["direction"] == "random" else cfg["direction"] == "traction"
+        drawn.alpha_peak[index] = rng.draw(cfg["slip_angle_peak"], u[:, 2]) * np.where(u[:, 3] < 0.5, 1.0, -1.0)
+        drawn.speed[index] = rng.draw(cfg["speed"], u[:, 4])
+        drawn.normal_load[index] = rng.draw(cfg["normal_load"], u[:, 5])
         self.tire.mu_max[index] = rng.draw(cfg["mu_max"], u[:, 6])
         self.tire.lambda_p0[index] = rng.draw(cfg["lambda_p0"], u[:, 7])
         self.tire.phi[index] = rng.draw(cfg["phi"], u[:, 8])
 
-        self.state.wheel_speed[index] = self.speed[index]  # rolling freely: λ = 0
-        self.state.motor_torque[index] = 0.0
-        self.state.slip_angle[index] = 0.0
-        self.alpha_rate[index] = 0.0  # both the steering and the corner start at rest
+        self.state.clear(index)  # zero torque, α = 0 and
+        self.state.wheel_speed[index] = drawn.speed[index]  # rolling freely: λ = 0
+        self.episode.clear(index)  # both the steering and the corner start at rest
         self.steps[index] = 0
-        self.prev_action[index] = 0.0
-        self.last[0][index] = 0.0
-        self.last[1][index] = 0.0
-        for value in self.sums.values():
-            value[index] = 0.0
-        self.peak_slip[index] = 0.0
         self._solve_oracle(index)
-        self._observe(index, reset=True)
+        self.observe(index, None)
 
     def _profile(self, index: Any, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The slip_angle task's corner α = α_peak sin²(πt/T) and its rate at times t (n, K)."""
         period = self.max_steps * self.dt
-        peak = self.alpha_peak[index][:, None]
+        peak = self.conditions.alpha_peak[index][:, None]
         phase = np.pi * t / period
         return peak * np.sin(phase) ** 2, peak * np.pi / period * np.sin(2.0 * phase)
 
@@ -258,34 +297,33 @@ class TireWorkloadTask:
         1e-4 of a solve at every step, tested).
         """
         tire = self.tire.take(index)
+        drawn, oracle = self.conditions.take(index), self.oracle
         if self.steered:
-            slip, alpha, value = best_slip_pair(self.model, self.theta[index], tire, self.rig.slip_angle_max)
-            self.oracle_pair[0][index], self.oracle_pair[1][index] = slip, alpha
-            self.oracle_value[index] = value
+            slip, alpha, value = best_slip_pair(self.model, drawn.theta, tire, self.rig.slip_angle_max)
+            oracle.slip[index], oracle.slip_angle[index], oracle.directed_workload[index] = slip, alpha, value
             return
-        nodes = np.abs(self.alpha_peak[index])[:, None] * np.linspace(0.0, 1.0, ORACLE_NODES)
-        slip, eta = best_slip_for_angle(self.model, nodes, tire, self.forward[index])
-        self.oracle_table[0][index], self.oracle_table[1][index] = slip, eta
+        nodes = np.abs(drawn.alpha_peak)[:, None] * np.linspace(0.0, 1.0, ORACLE_NODES)
+        slip, eta = best_slip_for_angle(self.model, nodes, tire, drawn.forward)
+        oracle.node_slip[index], oracle.node_workload[index] = slip, eta
         # The mean over the steady steps in chunks: its memory stays fixed for long episodes.
         total = np.zeros(len(index))
         for first in range(self.settle_steps, self.max_steps, ORACLE_CHUNK):
             ends = (np.arange(first, min(first + ORACLE_CHUNK, self.max_steps)) + 1) * self.dt
             alpha, _ = self._profile(index, np.broadcast_to(ends, (len(index), ends.size)))
             total += self._interpolate(eta, alpha, index).sum(axis=1)
-        self.oracle_value[index] = total / (self.max_steps - self.settle_steps)
+        oracle.directed_workload[index] = total / (self.max_steps - self.settle_steps)
 
     def _interpolate(self, table: np.ndarray, alpha: np.ndarray, index: Any) -> np.ndarray:
         """Row-wise linear interpolation at |α| (n, K) of a table on the nodes 0 … |α_peak|."""
-        peak = np.maximum(np.abs(self.alpha_peak[index]), 1e-12)[:, None]
+        peak = np.maximum(np.abs(self.conditions.alpha_peak[index]), 1e-12)[:, None]
         position = np.clip(np.abs(alpha) / peak * (ORACLE_NODES - 1), 0.0, ORACLE_NODES - 1)
         low = np.minimum(position.astype(np.int64), ORACLE_NODES - 2)
         frac = position - low
         return np.take_along_axis(table, low, axis=1) * (1.0 - frac) + np.take_along_axis(table, low + 1, axis=1) * frac
 
-    # ---------------------------------------------------------------- step
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.clip(action, -1.0, 1.0)
+    # ---------------------------------------------------------------- step stages
+    def advance(self, action: np.ndarray) -> RigRecord:
+        """One control period of the rig; records the slip-angle rate, the action and the forces."""
         rig = self.rig
         sub_dt = self.dt / self.n_substeps
         alpha_before = self.state.slip_angle.copy()
@@ -294,113 +332,125 @@ class TireWorkloadTask:
         else:
             t = self.steps[:, None] * self.dt + np.arange(1, self.n_substeps + 1) * sub_dt
             path, _ = self._profile(slice(None), t)
-        record = rig_step(
-            self.model, rig, self.state, self.tire, self.speed, self.load, action[:, 0] * rig.torque_max, path, sub_dt
-        )
-        self.steps += 1
+        drawn, episode = self.conditions, self.episode
+        torque = action[:, 0] * rig.torque_max
+        record = rig_step(self.model, rig, self.state, self.tire, drawn.speed, drawn.normal_load, torque, path, sub_dt)
         if self.steered:
-            self.alpha_rate = (self.state.slip_angle - alpha_before) / self.dt
-        else:
-            self.alpha_rate = self._profile(slice(None), self.steps[:, None] * self.dt)[1][:, 0]
-        self.prev_action[:, : action.shape[1]] = action
-        self.last = (record.fx, record.fy)
-        force, wrong_way = self._reward_terms(record.fx, record.fy)
-        self._accumulate(record)
-        self._observe(slice(None))
-        truncated = self.steps >= self.max_steps
-        parts = {"reward_force": force, "reward_wrong_direction": wrong_way}
-        return self.obs, force + wrong_way, np.zeros_like(truncated), truncated, parts
+            episode.slip_angle_rate[:] = (self.state.slip_angle - alpha_before) / self.dt
+        else:  # the corner's rate at the step's end (the base counts the step after advance)
+            episode.slip_angle_rate[:] = self._profile(slice(None), (self.steps[:, None] + 1) * self.dt)[1][:, 0]
+        episode.previous_action[:, : action.shape[1]] = action
+        episode.fx[:], episode.fy[:] = record.fx, record.fy
+        return record
 
-    def _reward_terms(self, fx: np.ndarray, fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def reward_terms(self, action: np.ndarray, record: RigRecord) -> dict[str, np.ndarray]:
         """direction: (f·e_θ/μmax, 0); slip_angle: (η, −2·max(0, wrong-way f_x)/μmax)."""
-        mu = self.tire.mu_max
+        mu, fx, fy = self.tire.mu_max, record.fx, record.fy
         if self.steered:
-            return directed_workload(fx, fy, self.theta, mu), np.zeros_like(fx)
-        sign = np.where(self.forward, 1.0, -1.0)
-        return workload(fx, fy, mu), -WRONG_WAY_WEIGHT * np.maximum(-sign * fx, 0.0) / mu
+            force, wrong_way = directed_workload(fx, fy, self.conditions.theta, mu), np.zeros_like(fx)
+        else:
+            sign = np.where(self.conditions.forward, 1.0, -1.0)
+            force, wrong_way = workload(fx, fy, mu), -WRONG_WAY_WEIGHT * np.maximum(-sign * fx, 0.0) / mu
+        return {"reward_force": force, "reward_wrong_direction": wrong_way}
 
-    def _accumulate(self, record: Any) -> None:
+    def accumulate(self, record: RigRecord) -> None:
         """Steady-part sums of the episode metrics (steps after settle_time)."""
         steady = self.steps > self.settle_steps
         mu = self.tire.mu_max
         fx, fy = record.fx, record.fy
         eta = workload(fx, fy, mu)
         if self.steered:
-            directed = directed_workload(fx, fy, self.theta, mu)
-            error = np.abs(np.angle(np.exp(1j * (np.arctan2(fy, fx) - self.theta))))
+            theta = self.conditions.theta
+            directed = directed_workload(fx, fy, theta, mu)
+            error = np.abs(np.angle(np.exp(1j * (np.arctan2(fy, fx) - theta))))
         else:
-            directed = direction_constrained_workload(fx, fy, mu, self.forward)
+            directed = direction_constrained_workload(fx, fy, mu, self.conditions.forward)
             error = np.zeros_like(fx)
-        for key, value in (("eta", eta), ("directed", directed), ("error", error), ("fx", fx / mu), ("fy", fy / mu)):
-            self.sums[key] += np.where(steady, value, 0.0)
-        self.peak_slip = np.where(steady, np.maximum(self.peak_slip, np.abs(record.slip)), self.peak_slip)
+        episode = self.episode
+        for total, value in (
+            (episode.sum_workload, eta),
+            (episode.sum_directed_workload, directed),
+            (episode.sum_direction_error, error),
+            (episode.sum_fx, fx / mu),
+            (episode.sum_fy, fy / mu),
+        ):
+            total += np.where(steady, value, 0.0)
+        episode.peak_abs_slip[:] = np.where(
+            steady, np.maximum(episode.peak_abs_slip, np.abs(record.slip)), episode.peak_abs_slip
+        )
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: dt and, privileged, the tire model's optimal slip ratio and slip angle
         now (`oracle_slip_target`, `oracle_slip_angle_target`)."""
         if self.steered:
-            slip, alpha = self.oracle_pair
+            slip, alpha = self.oracle.slip, self.oracle.slip_angle
         else:
             alpha = self.state.slip_angle
-            slip = self._interpolate(self.oracle_table[0], alpha[:, None], slice(None))[:, 0]
+            slip = self._interpolate(self.oracle.node_slip, alpha[:, None], slice(None))[:, 0]
         return {
             "dt": self.dt_column.copy(),
             "oracle_slip_target": slip.copy(),
             "oracle_slip_angle_target": alpha.copy(),
         }
 
-    def _observe(self, index: Any, reset: bool = False) -> None:
-        """Sensors → scaled observation rows (noise-free at reset)."""
-        speed = self.speed[index]
+    def observe(self, index: Any, record: RigRecord | None) -> None:
+        """Sensors → scaled observation rows (noise-free at reset, record None)."""
+        drawn = self.conditions
+        speed = drawn.speed[index]
         wheel = self.state.wheel_speed[index]
         alpha = self.state.slip_angle[index]
-        if not reset and (self.noise[0] > 0 or self.noise[1] > 0):
-            self.streams, z = rng.normal(self.streams, 3)
+        if record is not None and (self.noise[0] > 0 or self.noise[1] > 0):
+            self.streams[index], z = rng.normal(self.streams[index], 3)
             speed, wheel, alpha = (
                 speed + self.noise[0] * z[:, 0],
                 wheel + self.noise[0] * z[:, 1],
                 alpha + self.noise[1] * z[:, 2],
             )
-        rig = self.rig
-        obs = self.obs
-        obs[index, 0] = speed / SPEED_SCALE
-        obs[index, 1] = wheel / SPEED_SCALE
-        obs[index, 2] = slip_ratio(wheel, speed)
-        obs[index, 3] = alpha / rig.slip_angle_max
-        obs[index, 4] = self.alpha_rate[index] / rig.steer_rate_max
-        obs[index, 5] = self.load[index] / LOAD_SCALE
         if self.steered:
-            obs[index, 6], obs[index, 7] = np.cos(self.theta[index]), np.sin(self.theta[index])
+            theta = drawn.theta[index]
+            direction = np.stack([np.cos(theta), np.sin(theta)], axis=1)
         else:
-            obs[index, 6], obs[index, 7] = np.where(self.forward[index], 1.0, -1.0), 0.0
-        obs[index, 8:] = self.prev_action[index]
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, -self.obs_high, out=obs)
+            direction = np.stack([np.where(drawn.forward[index], 1.0, -1.0), np.zeros(len(speed))], axis=1)
+        self.observation_layout.write(
+            self.obs,
+            index,
+            speed=speed,
+            wheel_speed=wheel,
+            slip=slip_ratio(wheel, speed),
+            slip_angle=alpha,
+            slip_angle_rate=self.episode.slip_angle_rate[index],
+            normal_load=drawn.normal_load[index],
+            force_direction=direction,
+            previous_action=self.episode.previous_action[index],
+        )
 
     # ---------------------------------------------------------------- metrics
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics over the steady part for rows `index` (episode end)."""
         count = np.maximum(self.steps[index] - self.settle_steps, 1)
-        mean = {key: value[index] / count for key, value in self.sums.items()}
-        oracle = self.oracle_value[index]
+        episode = self.episode.take(index)
+        directed = episode.sum_directed_workload / count
+        oracle = self.oracle.directed_workload[index]
         return {
-            "workload": mean["eta"],
-            "directed_workload": mean["directed"],
-            "direction_error_deg": np.rad2deg(mean["error"]) if self.steered else np.full(len(index), np.nan),
-            "peak_abs_slip": self.peak_slip[index].copy(),
-            "mean_fx": mean["fx"],
-            "mean_fy": mean["fy"],
+            "workload": episode.sum_workload / count,
+            "directed_workload": directed,
+            "direction_error_deg": (
+                np.rad2deg(episode.sum_direction_error / count) if self.steered else np.full(len(index), np.nan)
+            ),
+            "peak_abs_slip": episode.peak_abs_slip,
+            "mean_fx": episode.sum_fx / count,
+            "mean_fy": episode.sum_fy / count,
             "oracle_workload": np.ones(len(index)),
-            "oracle_directed_workload": oracle.copy(),
-            "limit_ratio": mean["directed"] / np.maximum(oracle, 1e-9),
+            "oracle_directed_workload": oracle,
+            "limit_ratio": directed / np.maximum(oracle, 1e-9),
         }
 
     def trace_signals(self) -> dict[str, np.ndarray]:
         """True physical signals for plots: not seen by controllers."""
-        fx, fy = self.last
+        fx, fy = self.episode.fx, self.episode.fy
         return {
             "time": self.steps * self.dt,
-            "slip": slip_ratio(self.state.wheel_speed, self.speed),
+            "slip": slip_ratio(self.state.wheel_speed, self.conditions.speed),
             "slip_angle": self.state.slip_angle.copy(),
             "motor_torque": self.state.motor_torque.copy(),
             "workload": workload(fx, fy, self.tire.mu_max),
@@ -455,25 +505,28 @@ class TireWorkloadEnv(TaskEnv):
 
     ## Action Space
 
-    `Box(-1, 1, (2,), float32)` (`direction`) or `Box(-1, 1, (1,), float32)` (`slip_angle`):
+    `Box(-1, 1, (U,), float32)`, U = 2 in `direction`, 1 in `slip_angle` (set by `task`):
     wheel torque as a fraction of `torque_max` (negative brakes), and the steering rate as a
     fraction of `steer_rate_max` (α is held within ±`slip_angle_max`). Values outside
     [−1, 1] are clipped; NaN or inf raise `ValueError`.
 
     ## Observation Space
 
-    `Box(-high, high, (10,), float32)`, clipped to the bounds; never μmax, λp0 or φ:
+    `Box(-high, high, (10,), float32)`, clipped to the bounds below; never μmax, λp0 or φ. The blocks
+    in vector order (an entry is the physical value divided by its scaling;
+    `env.observation_layout.decode(obs)` gives the values back by name), α_max = `slip_angle_max`
+    and α̇_max = `steer_rate_max`:
 
-    | Index | Observation | Unit | Scaling | Bound |
-    |---|---|---|---|---|
-    | 0 | ground speed V (measured) | m/s | / 20 | ±5 |
-    | 1 | wheel rim speed V_w = rω (measured) | m/s | / 20 | ±5 |
-    | 2 | slip ratio λ from the measured speeds | – | 1 | ±1 |
-    | 3 | slip angle α (measured) | rad | / `slip_angle_max` | ±1 |
-    | 4 | slip-angle rate (last step's, or the corner's) | rad/s | / `steer_rate_max` | ±5 |
-    | 5 | normal load N | N | / 5000 | ±5 |
-    | 6, 7 | `direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0 | – | 1 | ±1 |
-    | 8, 9 | previous (clipped) action; index 9 is 0 in `slip_angle` | – | 1 | ±1 |
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | ground speed V (measured) | `speed` | 1 | m/s | / 20 | ±5 |
+    | wheel rim speed V_w = rω (measured) | `wheel_speed` | 1 | m/s | / 20 | ±5 |
+    | slip ratio λ from the measured speeds | `slip` | 1 | – | 1 | ±1 |
+    | slip angle α (measured) | `slip_angle` | 1 | rad | / α_max | ±1 |
+    | slip-angle rate (last step's, or the corner's) | `slip_angle_rate` | 1 | rad/s | / α̇_max | ±5 |
+    | normal load N | `normal_load` | 1 | N | / 5000 | ±5 |
+    | `direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0 | `force_direction` | 2 | – | 1 | ±1 |
+    | previous (clipped) action; the second entry is 0 in `slip_angle` | `previous_action` | 2 | – | 1 | ±1 |
 
     ## Rewards
 

@@ -72,7 +72,7 @@ def test_wheel_spin_up_follows_the_rotational_dynamics():
             rig.time_constant / 1e-3 * (1 - np.exp(-1e-3 / rig.time_constant)),
         )
         torque_mean = rig.torque_max + (torque_before - rig.torque_max) * mean
-        force = task.last[0][0] * task.load[0]  # the end force of the step
+        force = task.episode.fx[0] * task.conditions.normal_load[0]  # the end force of the step
         expected = (torque_mean / rig.radius - force) * 1e-3 / rig.wheel_mass
         assert task.state.wheel_speed[0] - wheel_before == pytest.approx(expected, rel=0.05)
         assert task.state.motor_torque[0] == pytest.approx(rig.torque_max + (torque_before - rig.torque_max) * lag)
@@ -97,7 +97,7 @@ def test_reward_is_the_directed_force_and_metrics_cover_the_steady_part():
     directed = []
     for k in range(250):
         _, reward, _, truncated, info = env.step(np.array([0.3, 0.5 if k < 60 else 0.0]))
-        fx, fy = task.last[0][0], task.last[1][0]
+        fx, fy = task.episode.fx[0], task.episode.fy[0]
         projection = (fx * np.cos(np.pi / 3) + fy * np.sin(np.pi / 3)) / task.tire.mu_max[0]
         assert reward == pytest.approx(projection) and info["reward_force"] == pytest.approx(projection)
         directed.append(projection)
@@ -114,7 +114,7 @@ def test_slip_angle_task_follows_the_corner_and_penalises_the_wrong_direction():
     obs, _ = env.reset(seed=1)
     task = env.unwrapped.task
     assert obs[6] == 1.0 and obs[7] == 0.0
-    peak = task.alpha_peak[0]
+    peak = task.conditions.alpha_peak[0]
     assert abs(peak) == pytest.approx(0.2)
     for k in range(250):
         obs, reward, _, _, info = env.step(np.array([-0.3]))  # braking in a traction corner
@@ -133,8 +133,8 @@ def test_slip_angle_oracle_equals_a_solve_at_every_steady_step(model):
     _, info = episode(env, np.array([0.0]), seed=4)
     task = env.unwrapped.task
     ends = (np.arange(task.settle_steps, task.max_steps) + 1) * task.dt
-    alpha = task.alpha_peak[0] * np.sin(np.pi * ends / (task.max_steps * task.dt)) ** 2
-    _, eta = best_slip_for_angle(model, alpha[None, :], task.tire, task.forward)
+    alpha = task.conditions.alpha_peak[0] * np.sin(np.pi * ends / (task.max_steps * task.dt)) ** 2
+    _, eta = best_slip_for_angle(model, alpha[None, :], task.tire, task.conditions.forward)
     assert info["episode_metrics"]["oracle_directed_workload"] == pytest.approx(eta.mean(), abs=1e-4)
 
 
@@ -245,14 +245,14 @@ def test_a_long_slip_angle_episode_solves_its_oracle_in_fixed_memory():
     kwargs = dict(task="slip_angle", duration=60.0, policy_frequency=10000, simulation_frequency=10000, speed=10.0)
     env = TireWorkloadEnv(**kwargs)
     env.reset(seed=0)
-    value = env.unwrapped.task.oracle_value[0]
+    value = env.unwrapped.task.oracle.directed_workload[0]
     chunk, module.ORACLE_CHUNK = module.ORACLE_CHUNK, 10**7
     try:
         reference = TireWorkloadEnv(**kwargs)
         reference.reset(seed=0)
     finally:
         module.ORACLE_CHUNK = chunk
-    assert value == pytest.approx(reference.unwrapped.task.oracle_value[0], rel=1e-12)
+    assert value == pytest.approx(reference.unwrapped.task.oracle.directed_workload[0], rel=1e-12)
 
 
 SHORT = {"duration": st.sampled_from([0.01, 0.05, 0.2]), "settle_time": st.sampled_from([0.0, 0.005, 0.02])}

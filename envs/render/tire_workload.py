@@ -22,15 +22,16 @@ WHEEL_OUTLINE = np.array([[-0.175, -0.5], [0.175, -0.5], [0.175, 0.5], [-0.175, 
 
 def render_frame(task: Any, i: int) -> np.ndarray:
     """One frame (H, W, 3) uint8 of sub-env i."""
-    fx, fy = task.last[0][i], task.last[1][i]
+    drawn = task.conditions
+    fx, fy = task.episode.fx[i], task.episode.fy[i]
     mu = task.tire.mu_max[i]
-    slip = float(slip_ratio(task.state.wheel_speed[i : i + 1], task.speed[i : i + 1])[0])
+    slip = float(slip_ratio(task.state.wheel_speed[i : i + 1], drawn.speed[i : i + 1])[0])
     alpha = float(task.state.slip_angle[i])
     fig, (ax_circle, ax_wheel) = plt.subplots(1, 2, figsize=(8.0, 4.2))
     # Friction circle in the wheel frame: x along the heading (traction up), y to the left.
     ax_circle.add_patch(Circle((0.0, 0.0), 1.0, fill=False, lw=1.5, color="0.3"))
     if task.steered:
-        theta = task.theta[i]
+        theta = drawn.theta[i]
         ax_circle.plot(
             [0.0, -np.sin(theta)],
             [0.0, np.cos(theta)],
@@ -39,7 +40,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
             label=f"wanted θ = {np.rad2deg(theta):.0f}°",
         )
     else:
-        ax_circle.axhline(0.0, color="tab:green", ls="--", lw=0.8, label="traction" if task.forward[i] else "braking")
+        ax_circle.axhline(0.0, color="tab:green", ls="--", lw=0.8, label="traction" if drawn.forward[i] else "braking")
     ax_circle.annotate(
         "", xy=(-fy / mu, fx / mu), xytext=(0.0, 0.0), arrowprops=dict(arrowstyle="-|>", color="tab:red", lw=2.5)
     )
@@ -63,7 +64,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     ax_wheel.text(
         -1.15,
         -1.05,
-        f"λ = {slip:+.3f}\nα = {alpha:+.3f} rad\nV = {task.speed[i]:.1f} m/s, N = {task.load[i]:.0f} N",
+        f"λ = {slip:+.3f}\nα = {alpha:+.3f} rad\nV = {drawn.speed[i]:.1f} m/s, N = {drawn.normal_load[i]:.0f} N",
         fontsize=9,
         va="bottom",
     )

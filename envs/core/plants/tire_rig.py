@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
 from envs.core.tires.combined_slip import TireParams, longitudinal_slope, tire_forces
 from envs.core.tires.curves import slip_ratio_and_slope
 from envs.core.tires.wheel import implicit_wheel_change, lag_factors, lagged_torque
@@ -49,16 +50,12 @@ class RigParams:
 
 
 @dataclass
-class RigState:
-    """Mutable batch state (N,) arrays: rim speed V_w = r ω, motor torque, slip angle."""
+class RigState(BatchState):
+    """Mutable batch state, (N,) arrays: rim speed V_w = r ω [m/s], motor torque [N m], slip angle [rad]."""
 
-    wheel_speed: np.ndarray
-    motor_torque: np.ndarray
-    slip_angle: np.ndarray
-
-    @classmethod
-    def zeros(cls, num_envs: int) -> "RigState":
-        return cls(np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs))
+    wheel_speed: np.ndarray = batch_field()
+    motor_torque: np.ndarray = batch_field()
+    slip_angle: np.ndarray = batch_field()
 
 
 @dataclass
