@@ -26,12 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from envs.core.constants import GRAVITY
 from envs.core.control.slip_control import pi_torque, src_gains
 from envs.core.limits.minimum_time import braking_limit_curve
 from envs.core.roads.surfaces import road_from_segments
 from envs.core.tires.curves import wheel_speed_for_slip
-from envs.minimum_time import DISTANCE_SCALE, SPEED_SCALE
 
 #: Points of the braking-limit curve per episode (1 cm spacing on a 40 m track).
 CURVE_POINTS = 4001
@@ -41,7 +39,8 @@ class BangBang:
     """Bang-bang SRC at ±λp0 switching on V_lim(X) of the prior map in `info`.
 
     Args:
-        env: the (vector) env: reads the car's public data, λp0 and the control period.
+        env: the (vector) env: reads the car's public data, λp0, the control period and the
+            observation layout (measurements decoded by name).
         slip_target: λp0 of the SRC; default the env's `lambda_p0` (0.16, Tab. 4).
         natural_frequency, damping: the SRC's double pole (15 rad/s, ζ = 1).
         switch_delay: a fixed τ of the transient allowance [s]; default the speed-dependent
@@ -64,6 +63,7 @@ class BangBang:
         vehicle = env.car
         self.car = vehicle
         self.dt = env.dt
+        self.observation = env.observation_layout
         self.driven = vehicle.driven_axles
         self.n_axles = len(self.driven)
         self.lambda_p0 = env.config["lambda_p0"] or vehicle.lambda_p0
@@ -124,11 +124,9 @@ class BangBang:
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         if self.replan.any():
             self._plan(np.flatnonzero(self.replan), info)
-        a = self.n_axles
-        speed = obs[:, 0] * SPEED_SCALE
-        wheel = obs[:, 1 : 1 + a] * SPEED_SCALE
-        position = self.x_final - obs[:, 1 + a] * DISTANCE_SCALE
-        accel = obs[:, 2 + a] * GRAVITY
+        measured = self.observation.decode(obs)
+        speed, wheel, accel = measured["speed"], measured["wheel_speed"], measured["accel"]
+        position = self.x_final - measured["distance_to_go"]
         tau = self.motor_lag + self.swing_per_speed * speed if self.switch_delay is None else self.switch_delay
         # Transient allowance (eqs. 4-27, 4-28): test the state τ ahead.
         ahead_speed = speed + accel * tau

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.car import LongitudinalCar
 from envs.config import (
     VEHICLE_DEFAULTS,
@@ -25,16 +25,19 @@ from envs.config import (
     with_domain,
 )
 from envs.core import rng
+from envs.core.batch import BatchState, batch_field
 from envs.core.constants import GRAVITY
 from envs.core.control.friction_estimation import EstimationSettings, estimate_friction_map, run_duration
 from envs.core.limits.minimum_time import bang_bang_plan, braking_limit_curve
 from envs.core.roads.surfaces import MU_MAX_RANGE, is_mu_max, map_mu_max, road_from_segments
 from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles import longitudinal as lon
-from envs.task import public_data
+from envs.task import Block, ObservationLayout, StagedTask, public_data
 
-SPEED_SCALE = 20.0  # [m/s]
-DISTANCE_SCALE = 40.0  # [m]
+#: Speed scale of the observation [m/s].
+SPEED_SCALE = 20.0
+#: Distance scale of the observation [m]: the tracks are 1 to 200 m long, 15 to 40 m by default.
+DISTANCE_SCALE = 40.0
 #: Distances ahead of the CG at which the prior friction map is previewed [m].
 PREVIEW_DISTANCES = tuple(float(d) for d in range(0, 22, 2))
 #: Grid step of the oracle's bang-bang integration on the longest track [m] (0.02 % of the
@@ -66,9 +69,28 @@ METRICS = (
 )
 
 
-#: Keywords that shape the observation or action space (the car's driven axles): an agent is
-#: scored on an env built with the values it was trained with.
-OBSERVATION_KEYWORDS = ("vehicle", "drive", "vehicle_params")
+#: The observation, A = number of driven axles (set by the car: `vehicle`, `drive`, `vehicle_params`,
+#: which also size the action): an agent is scored on an env built with the values it was trained with.
+OBSERVATION = ObservationLayout(
+    (
+        Block("speed", "vehicle speed V", "m/s", SPEED_SCALE, 5.0),
+        Block("wheel_speed", "wheel speed r·ω of each driven axle", "m/s", SPEED_SCALE, 5.0, "A"),
+        Block("distance_to_go", "distance to go Xf − X", "m", DISTANCE_SCALE, 5.0),
+        Block("accel", "longitudinal acceleration (mean over the control period)", "m/s²", GRAVITY, 5.0),
+        Block("target_speed", "target speed at the finish Vf", "m/s", SPEED_SCALE, 5.0),
+        Block("slip", "slip ratio of each driven axle, from the measured speeds", "–", 1.0, 1.0, "A"),
+        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0, "A"),
+        Block(
+            "prior_mu_ahead",
+            "prior-map μmax at 0, 2, 4, …, 20 m ahead of the CG",
+            "–",
+            1.0,
+            2.0,
+            len(PREVIEW_DISTANCES),
+        ),
+    ),
+    sizes={"A": ("vehicle", "drive", "vehicle_params")},
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -189,30 +211,54 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     check_rates("MinimumTime-v0", config)
     if config["stop_speed"] >= config["v_initial"][0]:
         raise ValueError(
-            f"MinimumTime-v0: stop_speed={config['stop_speed']} is invalid: it must be below v_initial {config['v_initial']}"
+            f"MinimumTime-v0: stop_speed={config['stop_speed']} is invalid: "
+            f"it must be below v_initial {config['v_initial']}"
         )
     return config
 
 
 @dataclass
-class Episodes:
-    """Episode specifications (M rows) drawn ahead of use: roads, prior maps, targets, oracle."""
+class Episodes(BatchState):
+    """Episode specifications, one per row: the targets, the true road and the prior map (rows
+    x_start, x_end, μmax of K true and Kp prior segments; μmax elsewhere) and the oracle's times.
+    Drawn ahead of use in pools; the task's `episode` holds each row's current one."""
 
-    x_final: np.ndarray
-    v_initial: np.ndarray
-    v_final: np.ndarray
-    true_segments: np.ndarray  # (M, K, 3)
-    true_default: np.ndarray
-    prior_segments: np.ndarray  # (M, Kp, 3)
-    prior_default: np.ndarray
-    oracle_t_final: np.ndarray
-    oracle_t_switch: np.ndarray
-
-    def row(self, i: int) -> dict[str, np.ndarray]:
-        return {name: value[i] for name, value in vars(self).items()}
+    x_final: np.ndarray = batch_field(fill=1.0)
+    v_initial: np.ndarray = batch_field(fill=1.0)
+    v_final: np.ndarray = batch_field(fill=1.0)
+    true_segments: np.ndarray = batch_field(("true", 3))
+    true_default: np.ndarray = batch_field(fill=1.0)
+    prior_segments: np.ndarray = batch_field(("prior", 3))
+    prior_default: np.ndarray = batch_field(fill=1.0)
+    oracle_t_final: np.ndarray = batch_field(fill=1.0)
+    oracle_t_switch: np.ndarray = batch_field(fill=1.0)
 
 
-class MinimumTimeTask(LongitudinalCar):
+@dataclass
+class Progress(BatchState):
+    """Per-episode state besides the car's: the last command, the finish-line crossing (time and
+    speed, NaN but on the step that crosses) and the peak speed so far with its time (t_switch)."""
+
+    previous_action: np.ndarray = batch_field(("axles",))
+    t_final: np.ndarray = batch_field(fill=np.nan)
+    v_cross: np.ndarray = batch_field(fill=np.nan)
+    v_peak: np.ndarray = batch_field()
+    t_peak: np.ndarray = batch_field()
+
+
+@dataclass
+class PeriodRecord:
+    """What one control period did: the car's record and the finish line's crossing."""
+
+    car: lon.StepRecord
+    t_prev: np.ndarray  # time at the period's start [s]
+    crossed: np.ndarray  # the CG crossed Xf during the period
+    stalled: np.ndarray  # stopped short: V < stop_speed before the line
+    fraction: np.ndarray  # part of the period before the line, in [0, 1]
+    v_cross: np.ndarray  # speed at the line, interpolated (NaN if not crossed)
+
+
+class MinimumTimeTask(LongitudinalCar, StagedTask):
     """Batched task logic of MinimumTime-v0; the single env is a batch of one."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
@@ -246,37 +292,23 @@ class MinimumTimeTask(LongitudinalCar):
         check_memory("MinimumTime-v0", ("x_final", "friction_map", "prior_map"), row_bytes, n)
         top = max(config["v_initial"][1], config["v_final"][1], self.estimation.speed_hold)
         self.check_drivable("MinimumTime-v0", np.linspace(0.5, top, 12), "v_initial, v_final, the estimation run")
-        self.true_segments = np.zeros((n, self.n_true, 3))
-        self.true_default = np.ones(n)
-        self.road = road_from_segments(self.true_segments, self.true_default, self.lambda_p0)
-        self.prior_segments = np.zeros((n, self.n_prior, 3))
-        self.prior_default = np.ones(n)
-        self.x_final = np.ones(n)
-        self.v_initial = np.ones(n)
-        self.v_final = np.ones(n)
-        self.oracle_t_final = np.ones(n)
-        self.oracle_t_switch = np.ones(n)
-        self.max_steps = np.ones(n, dtype=np.int64)
+        self.episode = Episodes.zeros(n, true=self.n_true, prior=self.n_prior)
+        self.road = road_from_segments(self.episode.true_segments, self.episode.true_default, self.lambda_p0)
+        self.max_steps = np.ones(n, dtype=np.int64)  # per row: the time limit depends on the oracle
         self.episode_streams = rng.seed_states(np.arange(n))
         self.noise_streams = rng.seed_states(np.arange(n))
-        self.pools: list[list[dict[str, np.ndarray]]] = [[] for _ in range(n)]
+        self.pools: list[list[Episodes]] = [[] for _ in range(n)]  # of single rows (Episodes.take(k))
         # Per row: the seed's stream state and the episodes generated since (None once more
         # than a pool), for replaying a reseed with the same seed.
         self.seed_state: list[int | None] = [None] * n
-        self.history: list[list[dict[str, np.ndarray]] | None] = [None] * n
+        self.history: list[list[Episodes] | None] = [None] * n
         self.steps = np.zeros(n, dtype=np.int64)
-        self.prev_action = np.zeros((n, self.n_axles))
-        self.t_final = np.full(n, np.nan)
-        self.v_cross = np.full(n, np.nan)
-        self.v_peak = np.zeros(n)
-        self.t_peak = np.zeros(n)
-        self.accel = np.zeros(n)
+        self.progress = Progress.zeros(n, axles=self.n_axles)
         self.preview = np.asarray(PREVIEW_DISTANCES)
-        size = 4 + 3 * self.n_axles + len(PREVIEW_DISTANCES)
-        self.obs = np.zeros((n, size), dtype=np.float32)
-        self.obs_high = observation_bounds(self.n_axles)
+        self.observation_layout = OBSERVATION.resolve(A=self.n_axles)
+        self.obs = self.observation_layout.zeros(n)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
-        self.single_observation_space = box(self.obs_high)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("limit_ratio", 1.0)
         ranges = ("x_final", "mu_default")
         self.fixed_road = all(config[k][0] == config[k][1] for k in ranges) and (
@@ -316,10 +348,11 @@ class MinimumTimeTask(LongitudinalCar):
             return
         episodes = self.generate(np.concatenate(draws))
         for k, i in enumerate(rows):
-            self.pools[i].append(episodes.row(k))
+            episode = episodes.take(k)  # one row; pools and history share it, nothing writes to it
+            self.pools[i].append(episode)
             history = self.history[i]
             if history is not None:
-                history.append(episodes.row(k))
+                history.append(episode)
                 self.history[i] = history if len(history) <= self.pool_size else None
 
     def generate(self, u: np.ndarray) -> Episodes:
@@ -348,15 +381,15 @@ class MinimumTimeTask(LongitudinalCar):
             plan = bang_bang_plan(road, self.car, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         prior_segments, prior_default = self._prior(segments, true_default, x_final, u[:, 8])
         return Episodes(
-            x_final,
-            v_initial,
-            v_final,
-            segments,
-            true_default,
-            prior_segments,
-            prior_default,
-            plan.t_final,
-            plan.t_switch,
+            x_final=x_final,
+            v_initial=v_initial,
+            v_final=v_final,
+            true_segments=segments,
+            true_default=true_default,
+            prior_segments=prior_segments,
+            prior_default=prior_default,
+            oracle_t_final=plan.t_final,
+            oracle_t_switch=plan.t_switch,
         )
 
     def _limit_at_start(self, road: Any, x_final: np.ndarray, v_final: np.ndarray) -> np.ndarray:
@@ -437,102 +470,114 @@ class MinimumTimeTask(LongitudinalCar):
         if any(not self.pools[i] for i in index):
             self._refill()
         for i in index:
-            episode = self.pools[i].pop(0)
-            self.x_final[i] = episode["x_final"]
-            self.v_initial[i] = episode["v_initial"]
-            self.v_final[i] = episode["v_final"]
-            self.true_segments[i] = episode["true_segments"]
-            self.true_default[i] = episode["true_default"]
-            self.prior_segments[i] = episode["prior_segments"]
-            self.prior_default[i] = episode["prior_default"]
-            self.oracle_t_final[i] = episode["oracle_t_final"]
-            self.oracle_t_switch[i] = episode["oracle_t_switch"]
-        self.road = road_from_segments(self.true_segments, self.true_default, self.lambda_p0)
-        time_limit = self.config["time_limit_factor"] * self.oracle_t_final[index] + 1.0
+            self.episode.assign(i, self.pools[i].pop(0))
+        episode = self.episode
+        self.road = road_from_segments(episode.true_segments, episode.true_default, self.lambda_p0)
+        time_limit = self.config["time_limit_factor"] * episode.oracle_t_final[index] + 1.0
         self.max_steps[index] = np.ceil(time_limit / self.dt).astype(np.int64)
-        self.state.set_rolling(index, self.v_initial[index], self.arrays.radius)
+        self.state.set_rolling(index, episode.v_initial[index], self.arrays.radius)
         self.steps[index] = 0
-        self.prev_action[index] = 0.0
-        self.t_final[index] = np.nan
-        self.v_cross[index] = np.nan
-        self.v_peak[index] = self.v_initial[index]
-        self.t_peak[index] = 0.0
-        self.accel[index] = 0.0
-        self._observe(index, reset=True)
+        self.progress.clear(index)
+        self.progress.v_peak[index] = episode.v_initial[index]
+        self.observe(index, None)
 
-    # ---------------------------------------------------------------- step
+    # ---------------------------------------------------------------- step stages
     def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.minimum(np.maximum(action, -1.0), 1.0)
+        """The staged step; a row that terminates on its last allowed step is not also truncated."""
+        obs, reward, terminated, truncated, reward_terms = super().step(action)
+        return obs, reward, terminated, truncated & ~terminated, reward_terms
+
+    def advance(self, action: np.ndarray) -> PeriodRecord:
+        """Motor commands → physics substeps; where the CG crossed the finish line or stopped."""
         command = action * self.arrays.torque_max
         x_prev, v_prev = self.state.position, self.state.speed
         t_prev = self.steps * self.dt
-        record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
-        self.steps += 1
-        self.accel = record.mean_accel
+        car = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
         x_new, v_new = self.state.position, self.state.speed
+        x_final = self.episode.x_final
+        crossed = x_new >= x_final
+        fraction = np.clip((x_final - x_prev) / np.maximum(x_new - x_prev, 1e-12), 0.0, 1.0)
+        self.progress.previous_action = action
+        return PeriodRecord(
+            car=car,
+            t_prev=t_prev,
+            crossed=crossed,
+            stalled=~crossed & (v_new < self.config["stop_speed"]),
+            fraction=fraction,
+            v_cross=np.where(crossed, v_prev + fraction * (v_new - v_prev), np.nan),
+        )
 
-        faster = v_new > self.v_peak
-        self.v_peak = np.where(faster, v_new, self.v_peak)
-        self.t_peak = np.where(faster, t_prev + self.dt, self.t_peak)
-        crossed = x_new >= self.x_final
-        fraction = np.clip((self.x_final - x_prev) / np.maximum(x_new - x_prev, 1e-12), 0.0, 1.0)
-        self.t_final = np.where(crossed, t_prev + fraction * self.dt, np.nan)
-        self.v_cross = np.where(crossed, v_prev + fraction * (v_new - v_prev), np.nan)
-        stalled = ~crossed & (v_new < self.config["stop_speed"])
-        terminated = crossed | stalled
-        truncated = ~terminated & (self.steps >= self.max_steps)
-
-        time_term = -np.where(crossed, fraction, 1.0) * self.dt
-        distance_left = np.maximum(self.x_final - x_new, 0.0)
-        speed_error = np.abs(np.where(crossed, self.v_cross, v_new) - self.v_final)
-        ended = terminated | truncated
+    def reward_terms(self, action: np.ndarray, record: PeriodRecord) -> dict[str, np.ndarray]:
+        """−dt (the part before the line on the finishing step); the terminal penalty at the end."""
+        crossed, stalled = record.crossed, record.stalled
+        ended = crossed | stalled | (self.steps >= self.max_steps)  # terminated or truncated
+        v_final = self.episode.v_final
+        distance_left = np.maximum(self.episode.x_final - self.state.position, 0.0)
+        speed_error = np.abs(np.where(crossed, record.v_cross, self.state.speed) - v_final)
         terminal = np.where(
             ended,
-            -self.config["speed_weight"] * np.where(stalled, self.v_final, speed_error)
+            -self.config["speed_weight"] * np.where(stalled, v_final, speed_error)
             - self.config["distance_weight"] * distance_left,
             0.0,
         )
-        self.prev_action = action
-        self._observe(slice(None))
-        parts = {"reward_time": time_term, "reward_terminal": terminal}
-        return self.obs, time_term + terminal, terminated, truncated, parts
+        return {"reward_time": -np.where(crossed, record.fraction, 1.0) * self.dt, "reward_terminal": terminal}
 
-    def _observe(self, index: Any, reset: bool = False) -> None:
-        """Sensors and the prior-map preview → scaled observation rows."""
-        speed, wheel, accel, self.noise_streams = self.sensors(index, self.accel[index], self.noise_streams, reset)
+    def terminated(self, record: PeriodRecord) -> np.ndarray:
+        return record.crossed | record.stalled
+
+    def observe(self, index: Any, record: PeriodRecord | None) -> None:
+        """Sensors and the prior-map preview → scaled observation rows. Noise is drawn for all
+        rows on steps; the observation returned by reset (record None) is noise-free."""
+        reset = record is None
+        accel = np.zeros(len(index)) if reset else record.car.mean_accel
+        speed, wheel, accel, self.noise_streams = self.sensors(index, accel, self.noise_streams, reset)
         position = self.state.position[index]
-        a = self.n_axles
-        obs = self.obs
-        obs[index, 0] = speed / SPEED_SCALE
-        obs[index, 1 : 1 + a] = wheel / SPEED_SCALE
-        obs[index, 1 + a] = (self.x_final[index] - position) / DISTANCE_SCALE
-        obs[index, 2 + a] = accel / GRAVITY
-        obs[index, 3 + a] = self.v_final[index] / SPEED_SCALE
-        obs[index, 4 + a : 4 + 2 * a] = slip_ratio(wheel, speed[:, None])
-        obs[index, 4 + 2 * a : 4 + 3 * a] = self.prev_action[index]
-        ahead = position[:, None] + self.preview
-        obs[index, 4 + 3 * a :] = map_mu_max(self.prior_segments[index], self.prior_default[index], ahead)
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, -self.obs_high, out=obs)
+        episode = self.episode
+        self.observation_layout.write(
+            self.obs,
+            index,
+            speed=speed,
+            wheel_speed=wheel,
+            distance_to_go=episode.x_final[index] - position,
+            accel=accel,
+            target_speed=episode.v_final[index],
+            slip=slip_ratio(wheel, speed[:, None]),
+            previous_action=self.progress.previous_action[index],
+            prior_mu_ahead=map_mu_max(
+                episode.prior_segments[index], episode.prior_default[index], position[:, None] + self.preview
+            ),
+        )
+
+    def accumulate(self, record: PeriodRecord) -> None:
+        """The peak speed and its time; the crossing's time and speed (NaN unless this step crossed)."""
+        progress = self.progress
+        speed = self.state.speed
+        faster = speed > progress.v_peak
+        progress.v_peak = np.where(faster, speed, progress.v_peak)
+        progress.t_peak = np.where(faster, record.t_prev + self.dt, progress.t_peak)
+        progress.t_final = np.where(record.crossed, record.t_prev + record.fraction * self.dt, np.nan)
+        progress.v_cross = record.v_cross
 
     # ---------------------------------------------------------------- info and metrics
     def step_info(self) -> dict[str, np.ndarray]:
         """What every controller may read: the prior map and the targets (not the true map)."""
+        episode = self.episode
         return {
             "dt": self.dt_column.copy(),
-            "prior_map": self.prior_segments.copy(),
-            "prior_mu_default": self.prior_default.copy(),
-            "x_final": self.x_final.copy(),
-            "v_final_target": self.v_final.copy(),
+            "prior_map": episode.prior_segments.copy(),
+            "prior_mu_default": episode.prior_default.copy(),
+            "x_final": episode.x_final.copy(),
+            "v_final_target": episode.v_final.copy(),
         }
 
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics in physical units for rows `index` (episode end)."""
-        t_final, v_final = self.t_final[index], self.v_cross[index]
+        progress, episode = self.progress.take(index), self.episode.take(index)
+        t_final, v_final = progress.t_final, progress.v_cross
         finished = np.isfinite(t_final)
-        error = np.abs(v_final - self.v_final[index])
+        error = np.abs(v_final - episode.v_final)
         success = finished & (error <= self.config["success_tolerance"])
+        end_speed = np.where(np.isfinite(v_final), v_final, self.state.speed[index])
         return {
             "t_final": t_final,
             "v_final": v_final,
@@ -540,28 +585,19 @@ class MinimumTimeTask(LongitudinalCar):
             "success": success.astype(np.float64),
             # The switch from traction to braking is where the speed peaks (as in the oracle);
             # NaN when the car never slowed down by SWITCH_DROP after its peak.
-            "t_switch": np.where(self.v_peak[index] - self._end_speed(index) > SWITCH_DROP, self.t_peak[index], np.nan),
-            "distance_short": np.maximum(self.x_final[index] - self.state.position[index], 0.0),
-            "oracle_t_final": self.oracle_t_final[index],
-            "oracle_t_switch": self.oracle_t_switch[index],
+            "t_switch": np.where(progress.v_peak - end_speed > SWITCH_DROP, progress.t_peak, np.nan),
+            "distance_short": np.maximum(episode.x_final - self.state.position[index], 0.0),
+            "oracle_t_final": episode.oracle_t_final,
+            "oracle_t_switch": episode.oracle_t_switch,
             # Only a maneuver that meets the terminal condition is comparable with the oracle
             # (full throttle "beats" it by crossing the line at twice the target speed).
-            "limit_ratio": np.where(success, self.oracle_t_final[index] / np.where(finished, t_final, 1.0), 0.0),
+            "limit_ratio": np.where(success, episode.oracle_t_final / np.where(finished, t_final, 1.0), 0.0),
         }
-
-    def _end_speed(self, index: np.ndarray) -> np.ndarray:
-        return np.where(np.isfinite(self.v_cross[index]), self.v_cross[index], self.state.speed[index])
 
     def render_frame(self, i: int) -> np.ndarray:
         from envs.render.minimum_time import render_frame
 
         return render_frame(self, i)
-
-
-def observation_bounds(n_axles: int) -> np.ndarray:
-    """Upper bounds of the observation (lower = −upper); observations are clipped to them."""
-    high = [5.0] * (1 + n_axles) + [5.0, 5.0, 5.0] + [1.0] * (2 * n_axles) + [2.0] * len(PREVIEW_DISTANCES)
-    return np.array(high, dtype=np.float32)
 
 
 #: What `env.car` is (what a controller's engineer knows).
@@ -598,21 +634,25 @@ class MinimumTimeEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (4 + 3A + 11,), float32)`, clipped to the bounds:
+    `Box(-high, high, (4 + 3A + 11,), float32)`, clipped to the bounds below, A = number of driven
+    axles as in the action. What the car's sensors give (optional Gaussian noise on speeds and
+    acceleration), the targets and the prior map ahead; never the true road. The blocks in vector
+    order (an entry is the physical value divided by its scaling; `env.observation_layout.decode(obs)`
+    gives the values back by name):
 
-    | Index | Observation | Unit | Scaling | Bound |
-    |---|---|---|---|---|
-    | 0 | vehicle speed V | m/s | / 20 | ±5 |
-    | 1 … A | wheel speed r·ω of each driven axle | m/s | / 20 | ±5 |
-    | A + 1 | distance to go Xf − X | m | / 40 | ±5 |
-    | A + 2 | longitudinal acceleration (mean over the control period) | m/s² | / 9.81 | ±5 |
-    | A + 3 | target speed at the finish Vf | m/s | / 20 | ±5 |
-    | A + 4 … 2A + 3 | slip ratio of each driven axle, from the measured speeds | – | 1 | ±1 |
-    | 2A + 4 … 3A + 3 | previous (clipped) action | – | 1 | ±1 |
-    | 3A + 4 … 3A + 14 | prior-map μmax at 0, 2, 4, …, 20 m ahead of the CG | – | 1 | ±2 |
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | vehicle speed V | `speed` | 1 | m/s | / 20 | ±5 |
+    | wheel speed r·ω of each driven axle | `wheel_speed` | A | m/s | / 20 | ±5 |
+    | distance to go Xf − X | `distance_to_go` | 1 | m | / 40 | ±5 |
+    | longitudinal acceleration (mean over the control period) | `accel` | 1 | m/s² | / 9.81 | ±5 |
+    | target speed at the finish Vf | `target_speed` | 1 | m/s | / 20 | ±5 |
+    | slip ratio of each driven axle, from the measured speeds | `slip` | A | – | 1 | ±1 |
+    | previous (clipped) action | `previous_action` | A | – | 1 | ±1 |
+    | prior-map μmax at 0, 2, 4, …, 20 m ahead of the CG | `prior_mu_ahead` | 11 | – | 1 | ±2 |
 
-    The preview comes from the *prior* map, never from the true one unless
-    `prior_map="true"`. Speeds and acceleration carry the optional sensor noise.
+    The preview `prior_mu_ahead` comes from the *prior* map, never from the true one unless
+    `prior_map="true"`.
 
     Rates. Control and physics run at 500 Hz (2 ms), not a 10 ms period, for the reason
     given in Traction-v0: the thesis' SRC gains ring or go unstable at 10 ms once a wheel

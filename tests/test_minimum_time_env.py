@@ -1,12 +1,14 @@
 """chassis/MinimumTime-v0: API contracts, oracle, episode ends, vectorisation, validation."""
 
+import inspect
+
 import gymnasium as gym
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from envs.minimum_time import METRICS, PREVIEW_DISTANCES, MinimumTimeEnv, MinimumTimeVectorEnv
+from envs.minimum_time import METRICS, OBSERVATION, PREVIEW_DISTANCES, MinimumTimeEnv, MinimumTimeVectorEnv
 
 ENV_ID = "chassis/MinimumTime-v0"
 
@@ -95,6 +97,18 @@ def test_preview_shows_the_prior_not_the_truth():
     obs_e, info = explicit.reset(seed=0)
     np.testing.assert_allclose(obs_e[preview], np.where((ahead >= 10) & (ahead < 14), 0.3, 0.6), rtol=1e-6)
     np.testing.assert_allclose(info["prior_map"][0], [10.0, 14.0, 0.3])
+
+
+def test_the_observation_decodes_by_name_and_the_docstring_shows_its_layout():
+    env = MinimumTimeEnv(scenario="tab6", prior_map="true")
+    obs, _ = env.reset(seed=0)
+    measured = env.observation_layout.decode(obs[None])
+    assert measured["distance_to_go"][0] == pytest.approx(30.0)
+    assert measured["target_speed"][0] == pytest.approx(3.0) and measured["speed"][0] == pytest.approx(3.0)
+    np.testing.assert_allclose(measured["wheel_speed"][0], 3.0, rtol=1e-6)
+    np.testing.assert_array_equal(measured["previous_action"][0], 0.0)
+    assert measured["prior_mu_ahead"].shape == (1, len(PREVIEW_DISTANCES))
+    assert OBSERVATION.table() in inspect.cleandoc(MinimumTimeEnv.__doc__)
 
 
 def test_estimated_prior_comes_from_the_estimation_run():
@@ -224,7 +238,8 @@ def test_pool_size_only_batches_work():
         vec.reset(seed=3)
         starts = []
         for _ in range(3):
-            starts.append(np.stack([vec.task.x_final, vec.task.v_initial, vec.task.oracle_t_final]))
+            episode = vec.task.episode
+            starts.append(np.stack([episode.x_final, episode.v_initial, episode.oracle_t_final]))
             vec.task.reset(np.arange(2))
         sequences.append(np.stack(starts))
     np.testing.assert_array_equal(sequences[0], sequences[1])

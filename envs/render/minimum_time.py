@@ -21,10 +21,11 @@ from envs.render.figure import figure_frame  # noqa: E402
 def render_frame(task: Any, i: int) -> np.ndarray:
     """One frame (H, W, 3) uint8 of sub-env i."""
     x, speed = float(task.state.position[i]), float(task.state.speed[i])
-    x_final = float(task.x_final[i])
+    episode = task.episode.take([i])
+    x_final, v_final, v_peak = float(episode.x_final[0]), float(episode.v_final[0]), float(task.progress.v_peak[i])
     grid = np.linspace(-2.0, x_final + 4.0, 400)
-    true_mu = map_mu_max(task.true_segments[i : i + 1], task.true_default[i : i + 1], grid[None, :])[0]
-    prior_mu = map_mu_max(task.prior_segments[i : i + 1], task.prior_default[i : i + 1], grid[None, :])[0]
+    true_mu = map_mu_max(episode.true_segments, episode.true_default, grid[None, :])[0]
+    prior_mu = map_mu_max(episode.prior_segments, episode.prior_default, grid[None, :])[0]
     fig, (ax_road, ax_speed) = plt.subplots(2, 1, figsize=(6.4, 4.8), gridspec_kw={"height_ratios": [1.2, 1]})
     ax_road.fill_between(grid, 0.0, true_mu, color="tab:green", alpha=0.35, step="mid", label="true μmax(X)")
     ax_road.plot(grid, prior_mu, "k--", lw=1.2, label="prior map")
@@ -43,12 +44,12 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     ax_road.set_ylabel("μmax")
     ax_road.legend(fontsize=7, loc="lower left")
     ax_road.set_title(
-        f"t = {task.steps[i] * task.dt:.2f} s   V = {speed:.2f} m/s   target {task.v_final[i]:.2f} m/s at {x_final:.1f} m"
+        f"t = {task.steps[i] * task.dt:.2f} s   V = {speed:.2f} m/s   target {v_final:.2f} m/s at {x_final:.1f} m"
     )
     ax_speed.barh([1], [speed], color="tab:blue", label="V")
-    ax_speed.barh([0], [float(task.v_final[i])], color="tab:red", label="V_f target")
-    ax_speed.barh([2], [float(task.v_peak[i])], color="0.6", label="peak V so far")
+    ax_speed.barh([0], [v_final], color="tab:red", label="V_f target")
+    ax_speed.barh([2], [v_peak], color="0.6", label="peak V so far")
     ax_speed.set_yticks([0, 1, 2], ["target", "speed", "peak"])
     ax_speed.set_xlabel("m/s   (wheel colour: |λ|)")
-    ax_speed.set_xlim(0.0, max(12.0, float(task.v_peak[i]) * 1.1))
+    ax_speed.set_xlim(0.0, max(12.0, v_peak * 1.1))
     return figure_frame(fig)
