@@ -11,7 +11,6 @@ from typing import Any
 import numpy as np
 
 from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw, PIDLaw
-from envs.stick_slip import ACCEL_SCALE, ERROR_DECADES, ERROR_UNIT, VELOCITY_DECADES, VELOCITY_UNIT, log_unscale
 
 
 class _PositioningController:
@@ -25,6 +24,7 @@ class _PositioningController:
         self.law = law
         self.dt = env.dt
         self.force_limit = env.config["force_limit"]
+        self.observation = env.observation_layout
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
         self.law.reset(num_envs)
@@ -33,11 +33,14 @@ class _PositioningController:
         self.law.clear(done)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        obs = np.asarray(obs, dtype=np.float64)
-        error = log_unscale(obs[:, 0], ERROR_UNIT, ERROR_DECADES)
-        error_rate = log_unscale(obs[:, 1], VELOCITY_UNIT, VELOCITY_DECADES)
-        velocity = log_unscale(obs[:, 5], VELOCITY_UNIT, VELOCITY_DECADES)
-        force = self.law.control(error, error_rate, obs[:, 4] * ACCEL_SCALE, velocity, self.dt)
+        measured = self.observation.decode(obs)
+        force = self.law.control(
+            measured["error"],
+            measured["error_rate"],
+            measured["reference_accel"],
+            measured["velocity"],
+            self.dt,
+        )
         return np.clip(force / self.force_limit, -1.0, 1.0)[:, None]
 
 

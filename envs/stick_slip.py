@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import check_rates, choice, number, number_or_range, optional, resolve_config
 from envs.core import rng
+from envs.core.batch import BatchState, batch_field
 from envs.core.plants.friction import KarnoppParams, LuGreParams, PlantState, karnopp_step, lugre_step
 from envs.core.plants.positioning import DURATION, LENGTH, START, paper_moves, reference
+from envs.task import Block, LogScale, ObservationLayout, StagedTask
 
-#: Error scale of the observation and the reward: errors are seen as log10(1 + |e|/1 µm).
-ERROR_UNIT = 1e-6
-#: Decades of error the observation spans (1 µm … 1 m ↦ 0.05 … 1).
-ERROR_DECADES = 6.0
+#: Error scale of the observation and the reward: errors are seen as log10(1 + |e|/1 µm) over
+#: 6 decades (1 µm … 1 m ↦ 0.05 … 1).
+ERROR_SCALE = LogScale(unit=1e-6, decades=6.0)
+#: Velocity scale of the observation: 1 µm/s … 10 m/s on 7 decades.
+VELOCITY_LOG_SCALE = LogScale(unit=1e-6, decades=7.0)
 #: Reference scales of the observation: position [m], velocity [m/s], acceleration [m/s²].
 POSITION_SCALE, VELOCITY_SCALE, ACCEL_SCALE = 10.0, 10.0, 20.0
 #: Dwells reported one by one in the episode metrics (`dwell_k_error_um`).
@@ -29,7 +33,7 @@ GENERATED = {
     "step": {"move_length": (1e-6, 1e-3), "move_duration": (0.02, 0.2), "dwell_time": (0.3, 0.6)},
 }
 PARAMETER_KEYS = ("mass", "sigma0", "sigma1", "sigma2", "coulomb", "static", "stribeck_velocity")
-METRIC_NAMES = (
+METRICS = (
     "rms_error_um",
     "max_error_um",
     "dwell_error_um",
@@ -38,9 +42,19 @@ METRIC_NAMES = (
     "control_effort",
 )
 
-
-#: Keywords that shape the observation or action space: none in this env.
-OBSERVATION_KEYWORDS: tuple[str, ...] = ()
+#: The observation. Errors and velocities are log-scaled so that 1 µm and 1 m both give a signal. No
+#: keyword changes its size or scaling (`OBSERVATION.keywords` is empty).
+OBSERVATION = ObservationLayout(
+    (
+        Block("error", "tracking error e = x_d − x (measured position)", "m", ERROR_SCALE, 1.5),
+        Block("error_rate", "error rate ė", "m/s", VELOCITY_LOG_SCALE, 1.5),
+        Block("reference_position", "reference position x_d", "m", POSITION_SCALE, 5.0),
+        Block("reference_velocity", "reference velocity ẋ_d", "m/s", VELOCITY_SCALE, 5.0),
+        Block("reference_accel", "reference acceleration ẍ_d", "m/s²", ACCEL_SCALE, 5.0),
+        Block("velocity", "velocity v", "m/s", VELOCITY_LOG_SCALE, 1.5),
+        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0),
+    )
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -119,7 +133,8 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     check_rates(name, config)
     if config["static"][0] < config["coulomb"][1]:
         raise ValueError(
-            f"{name}: static={config['static']} is invalid: static friction must not be below coulomb={config['coulomb']}"
+            f"{name}: static={config['static']} is invalid: "
+            f"static friction must not be below coulomb={config['coulomb']}"
         )
     for key, value in GENERATED.get(config["reference"], {}).items():
         if config[key] is None:
@@ -156,23 +171,36 @@ def check_karnopp(name: str, config: dict[str, Any]) -> None:
         )
 
 
-def log_scale(value: np.ndarray, unit: float, decades: float) -> np.ndarray:
-    """sign(x)·log10(1 + |x|/unit)/decades: micrometres and metres on one observation axis."""
-    return np.sign(value) * np.log10(1.0 + np.abs(value) / unit) / decades
-
-
-def log_unscale(scaled: np.ndarray, unit: float, decades: float) -> np.ndarray:
-    """The inverse of `log_scale` (what a controller reading the observation computes)."""
-    return np.sign(scaled) * (10.0 ** (np.abs(scaled) * decades) - 1.0) * unit
-
-
-#: Velocity scale of the observation: 1 µm/s … 10 m/s on 7 decades.
-VELOCITY_UNIT, VELOCITY_DECADES = 1e-6, 7.0
 #: Uniform draws per reset and environment: 4 per move slot, 7 plant parameters, 1 phase.
 RESET_DRAWS = 4 * MAX_MOVES + len(PARAMETER_KEYS) + 1
 
 
-class StickSlipTask:
+@dataclass
+class Episode(BatchState):
+    """Per-episode state besides the plant's: the last command and the metrics' running sums and peaks."""
+
+    prev_action: np.ndarray = batch_field((1,))  # previous (clipped) action
+    square_sum: np.ndarray = batch_field()  # Σ e² of the true error [m²]
+    max_error: np.ndarray = batch_field()  # max |e| of the true error [m]
+    effort_sum: np.ndarray = batch_field()  # Σ u² of the actuator force [N²]
+    dwell_max: np.ndarray = batch_field((MAX_MOVES,))  # max |e| during each dwell [m]
+
+
+@dataclass
+class StepRecord:
+    """What a control period leaves for the reward, the observation and the metrics: the force
+    applied, the reference at the period's end and the (noisy) measured tracking error."""
+
+    force: np.ndarray
+    t: np.ndarray
+    x_ref: np.ndarray
+    v_ref: np.ndarray
+    a_ref: np.ndarray
+    moving: np.ndarray
+    error: np.ndarray
+
+
+class StickSlipTask(StagedTask):
     """Batched task logic of StickSlip-v0; the single env is a batch of one."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
@@ -190,20 +218,14 @@ class StickSlipTask:
         self.moves[..., DURATION] = 1.0
         self.params = {key: np.ones(num_envs) for key in PARAMETER_KEYS}
         self.phase = np.zeros(num_envs)
-        self.prev_action = np.zeros((num_envs, 1))
-        self.error = np.zeros(num_envs)
-        self.square_sum, self.max_error, self.effort_sum = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
-        self.dwell_max = np.zeros((num_envs, MAX_MOVES))
-        self.obs = np.zeros((num_envs, 7), dtype=np.float32)
-        self.obs_high = np.array([1.5, 1.5, 5.0, 5.0, 5.0, 1.5, 1.0], dtype=np.float32)
+        self.episode = Episode.zeros(num_envs)
+        self.observation_layout = OBSERVATION.resolve()
+        self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
-        self.single_observation_space = box(self.obs_high)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("dwell_error_um", -1.0)
 
     # ---------------------------------------------------------------- reset
-    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
-        self.streams[index] = rng.seed_states(seeds)
-
     def reset(self, index: np.ndarray) -> None:
         """Draw new episodes (reference, plant parameters, disturbance phase) for rows `index`."""
         cfg = self.config
@@ -213,20 +235,10 @@ class StickSlipTask:
             self.params[key][index] = rng.draw(cfg[key], u[:, 4 * MAX_MOVES + k])
         self.phase[index] = 2.0 * np.pi * u[:, -1]
         self.max_steps[index] = np.maximum(np.round(end_time / self.dt).astype(np.int64), 1)
-        for array in (
-            self.state.position,
-            self.state.velocity,
-            self.state.bristle,
-            self.steps,
-            self.error,
-            self.square_sum,
-            self.max_error,
-            self.effort_sum,
-        ):
-            array[index] = 0
-        self.prev_action[index] = 0.0
-        self.dwell_max[index] = 0.0
-        self._observe(index, reset=True)
+        self.state.clear(index)
+        self.steps[index] = 0
+        self.episode.clear(index)
+        self.observe(index, None)
 
     def _draw_moves(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(move tables (n, MAX_MOVES, 3), end times (n,)) from uniforms (n, MAX_MOVES, 4):
@@ -252,7 +264,7 @@ class StickSlipTask:
         starts = np.concatenate([np.zeros((n, 1)), ends[:, :-1]], axis=1)
         return np.stack([starts, duration, np.where(used, length, 0.0)], axis=2), ends[:, cfg["moves"] - 1]
 
-    # ---------------------------------------------------------------- step
+    # ---------------------------------------------------------------- step stages
     def _plant_step(self, force: np.ndarray, dt: float) -> None:
         p = self.params
         if self.config["friction_model"] == "lugre":
@@ -270,13 +282,12 @@ class StickSlipTask:
         wave = cfg["disturbance_amplitude"] * np.sin(2.0 * np.pi * cfg["disturbance_frequency"] * t + self.phase)
         return wave + cfg["disturbance_noise"] * noise
 
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.clip(action, -1.0, 1.0)
+    def advance(self, action: np.ndarray) -> StepRecord:
+        """Force → physics substeps under the disturbance; then the reference at the period's end
+        and the measured error (encoder noise drawn here, after the disturbance noise)."""
         force = action[:, 0] * self.force_limit
         cfg = self.config
-        noisy = cfg["disturbance_noise"] > 0
-        if noisy:
+        if cfg["disturbance_noise"] > 0:
             self.streams, u = rng.uniform(self.streams, 1)
             noise = 2.0 * u[:, 0] - 1.0
         else:
@@ -285,49 +296,57 @@ class StickSlipTask:
         for k in range(self.n_substeps):
             t = self.steps * self.dt + k * sub_dt
             self._plant_step(force - self._disturbance(t, noise), sub_dt)
-        self.steps += 1
-        self.prev_action = action
-        self.effort_sum += force * force
-        self._observe(slice(None))
-        error_term = -np.abs(log_scale(self.error, ERROR_UNIT, ERROR_DECADES))
-        effort_term = -cfg["effort_weight"] * action[:, 0] ** 2
-        truncated = self.steps >= self.max_steps
-        parts = {"reward_error": error_term, "reward_effort": effort_term}
-        return self.obs, error_term + effort_term, np.zeros_like(truncated), truncated, parts
+        self.episode.prev_action = action
+        return self._measure(slice(None), (self.steps + 1) * self.dt, force, noisy=True)
 
-    def _observe(self, index: Any, reset: bool = False) -> None:
-        """Reference and sensors → scaled observation; error statistics (rows `index`)."""
-        t = self.steps[index] * self.dt
+    def _measure(self, index: Any, t: np.ndarray, force: np.ndarray, noisy: bool) -> StepRecord:
+        """The reference at times `t` and the tracking error of the measured position (rows `index`)."""
         x_ref, v_ref, a_ref, moving = reference(self.moves[index], t)
         position = self.state.position[index]
-        if not reset and self.config["position_noise_std"] > 0:
+        if noisy and self.config["position_noise_std"] > 0:
             self.streams, z = rng.normal(self.streams, 1)
             position = position + self.config["position_noise_std"] * z[:, 0]
-        error = x_ref - position
-        error_rate = v_ref - self.state.velocity[index]
-        self.error[index] = error
-        if not reset:
-            true_error = np.abs(x_ref - self.state.position[index])
-            self.square_sum[index] += true_error**2
-            self.max_error[index] = np.maximum(self.max_error[index], true_error)
-            finished = self.moves[index][..., START] + self.moves[index][..., DURATION] <= t[:, None] + 1e-12
-            used = self.moves[index][..., LENGTH] != 0.0
-            dwell = np.add.reduce(finished & used, axis=1) - 1
-            in_dwell = ~moving & (dwell >= 0)
-            rows = np.arange(self.num_envs)[index]
-            column = np.maximum(dwell, 0)
-            current = self.dwell_max[rows, column]
-            self.dwell_max[rows, column] = np.where(in_dwell, np.maximum(current, true_error), current)
-        obs = self.obs
-        obs[index, 0] = log_scale(error, ERROR_UNIT, ERROR_DECADES)
-        obs[index, 1] = log_scale(error_rate, VELOCITY_UNIT, VELOCITY_DECADES)
-        obs[index, 2] = x_ref / POSITION_SCALE
-        obs[index, 3] = v_ref / VELOCITY_SCALE
-        obs[index, 4] = a_ref / ACCEL_SCALE
-        obs[index, 5] = log_scale(self.state.velocity[index], VELOCITY_UNIT, VELOCITY_DECADES)
-        obs[index, 6] = self.prev_action[index, 0]
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, -self.obs_high, out=obs)
+        return StepRecord(force, t, x_ref, v_ref, a_ref, moving, x_ref - position)
+
+    def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
+        return {
+            "reward_error": -np.abs(ERROR_SCALE.encode(record.error)),
+            "reward_effort": -self.config["effort_weight"] * action[:, 0] ** 2,
+        }
+
+    def observe(self, index: Any, record: StepRecord | None) -> None:
+        """Reference and sensors → scaled observation rows `index`; the observation returned by
+        reset (record None) is noise-free."""
+        if record is None:
+            record = self._measure(index, self.steps[index] * self.dt, np.zeros(len(index)), noisy=False)
+        velocity = self.state.velocity[index]
+        self.observation_layout.write(
+            self.obs,
+            index,
+            error=record.error,
+            error_rate=record.v_ref - velocity,
+            reference_position=record.x_ref,
+            reference_velocity=record.v_ref,
+            reference_accel=record.a_ref,
+            velocity=velocity,
+            previous_action=self.episode.prev_action[index],
+        )
+
+    def accumulate(self, record: StepRecord) -> None:
+        """Error statistics of the true position (the whole episode, and the peak of each dwell); effort."""
+        episode = self.episode
+        episode.effort_sum += record.force * record.force
+        true_error = np.abs(record.x_ref - self.state.position)
+        episode.square_sum += true_error**2
+        episode.max_error = np.maximum(episode.max_error, true_error)
+        finished = self.moves[..., START] + self.moves[..., DURATION] <= record.t[:, None] + 1e-12
+        used = self.moves[..., LENGTH] != 0.0
+        dwell = np.add.reduce(finished & used, axis=1) - 1
+        in_dwell = ~record.moving & (dwell >= 0)
+        rows = np.arange(self.num_envs)
+        column = np.maximum(dwell, 0)
+        current = episode.dwell_max[rows, column]
+        episode.dwell_max[rows, column] = np.where(in_dwell, np.maximum(current, true_error), current)
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period."""
@@ -337,17 +356,18 @@ class StickSlipTask:
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics in micrometres and newtons for rows `index`."""
         steps = np.maximum(self.steps[index], 1)
-        dwell = self.dwell_max[index] * 1e6
+        episode = self.episode.take(index)
+        dwell = episode.dwell_max * 1e6
         used = self.config["moves"] if self.config["reference"] != "paper" else 4
         metrics = {
-            "rms_error_um": np.sqrt(self.square_sum[index] / steps) * 1e6,
-            "max_error_um": self.max_error[index] * 1e6,
+            "rms_error_um": np.sqrt(episode.square_sum / steps) * 1e6,
+            "max_error_um": episode.max_error * 1e6,
             "dwell_error_um": dwell[:, :used].max(axis=1),
             "final_dwell_error_um": dwell[:, used - 1],
         }
         for k in range(REPORTED_DWELLS):
             metrics[f"dwell_{k + 1}_error_um"] = dwell[:, k] if k < used else np.full(len(index), np.nan)
-        metrics["control_effort"] = np.sqrt(self.effort_sum[index] / steps)
+        metrics["control_effort"] = np.sqrt(episode.effort_sum / steps)
         return metrics
 
     def trace_signals(self) -> dict[str, np.ndarray]:
@@ -360,7 +380,7 @@ class StickSlipTask:
             "reference": x_ref,
             "error_um": (x_ref - self.state.position) * 1e6,
             "velocity": self.state.velocity.copy(),
-            "force": self.prev_action[:, 0] * self.force_limit,
+            "force": self.episode.prev_action[:, 0] * self.force_limit,
         }
 
     def render_frame(self, i: int) -> np.ndarray:
@@ -398,20 +418,21 @@ class StickSlipEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (7,), float32)`, clipped to the bounds. Errors and velocities are
-    log-scaled, sign(x)·log10(1 + |x|/unit)/decades, so 1 µm and 1 m both give a signal:
+    `Box(-high, high, (7,), float32)`, clipped to the bounds below. Errors and velocities are
+    log-scaled, sign(x)·log10(1 + |x|/unit)/decades (unit 1 µm or 1 µm/s; 6 decades for the
+    error, 7 for velocities), so 1 µm and 1 m both give a signal. The blocks in vector order (an
+    entry is the physical value after its scaling; `env.observation_layout.decode(obs)` gives the
+    values back by name, which the baselines use):
 
-    | Index | Observation | Unit | Scaling | Bound |
-    |---|---|---|---|---|
-    | 0 | tracking error e = x_d − x (measured position) | m | log, unit 1 µm, / 6 decades | ±1.5 |
-    | 1 | error rate ė | m/s | log, unit 1 µm/s, / 7 decades | ±1.5 |
-    | 2 | reference position x_d | m | / 10 | ±5 |
-    | 3 | reference velocity ẋ_d | m/s | / 10 | ±5 |
-    | 4 | reference acceleration ẍ_d | m/s² | / 20 | ±5 |
-    | 5 | velocity v | m/s | log, unit 1 µm/s, / 7 decades | ±1.5 |
-    | 6 | previous (clipped) action | – | 1 | ±1 |
-
-    `envs.stick_slip.log_unscale` inverts the scaling (the baselines use it).
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | tracking error e = x_d − x (measured position) | `error` | 1 | m | signed log10(1 + |x|/1e-06) / 6 | ±1.5 |
+    | error rate ė | `error_rate` | 1 | m/s | signed log10(1 + |x|/1e-06) / 7 | ±1.5 |
+    | reference position x_d | `reference_position` | 1 | m | / 10 | ±5 |
+    | reference velocity ẋ_d | `reference_velocity` | 1 | m/s | / 10 | ±5 |
+    | reference acceleration ẍ_d | `reference_accel` | 1 | m/s² | / 20 | ±5 |
+    | velocity v | `velocity` | 1 | m/s | signed log10(1 + |x|/1e-06) / 7 | ±1.5 |
+    | previous (clipped) action | `previous_action` | 1 | – | 1 | ±1 |
 
     ## Rewards
 

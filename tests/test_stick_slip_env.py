@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from envs.stick_slip import METRIC_NAMES, StickSlipEnv, StickSlipVectorEnv, log_scale, log_unscale
+from envs.stick_slip import METRICS, StickSlipEnv, StickSlipVectorEnv
+from envs.task import LogScale
 
 ENV_ID = "chassis/StickSlip-v0"
 
@@ -26,9 +27,10 @@ def test_registration_spaces_and_render():
 
 def test_log_scaling_round_trips_and_resolves_micrometres():
     x = np.array([-1.0, -1e-3, -1e-6, 0.0, 3e-7, 1e-6, 2e-5, 0.5])
-    np.testing.assert_allclose(log_unscale(log_scale(x, 1e-6, 6.0), 1e-6, 6.0), x, rtol=1e-9, atol=1e-18)
-    assert log_scale(np.array([1e-6]), 1e-6, 6.0)[0] == pytest.approx(np.log10(2) / 6)
-    assert log_scale(np.array([1.0]), 1e-6, 6.0)[0] == pytest.approx(1.0, abs=1e-6)
+    scale = LogScale(1e-6, 6.0)
+    np.testing.assert_allclose(scale.decode(scale.encode(x)), x, rtol=1e-9, atol=1e-18)
+    assert scale.encode(np.array([1e-6]))[0] == pytest.approx(np.log10(2) / 6)
+    assert scale.encode(np.array([1.0]))[0] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_no_control_leaves_the_mass_at_rest_and_the_metrics_measure_the_reference():
@@ -43,7 +45,7 @@ def test_no_control_leaves_the_mass_at_rest_and_the_metrics_measure_the_referenc
         if terminated or truncated:
             break
     m = info["episode_metrics"]
-    assert set(m) == set(METRIC_NAMES)
+    assert set(m) == set(METRICS)
     assert abs(task.state.position[0]) < 1e-12  # no force, no motion
     assert m["dwell_1_error_um"] == pytest.approx(abs(lengths[0]) * 1e6, rel=1e-6)
     assert m["dwell_2_error_um"] == pytest.approx(abs(lengths.sum()) * 1e6, rel=1e-6)

@@ -48,6 +48,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
+
 
 @dataclass(frozen=True)
 class LuGreParams:
@@ -73,16 +75,12 @@ class KarnoppParams:
 
 
 @dataclass
-class PlantState:
+class PlantState(BatchState):
     """Mutable batch state (N,) arrays: position x [m], velocity v [m/s], bristle state z [m]."""
 
-    position: np.ndarray
-    velocity: np.ndarray
-    bristle: np.ndarray
-
-    @classmethod
-    def zeros(cls, num_envs: int) -> "PlantState":
-        return cls(np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs))
+    position: np.ndarray = batch_field()
+    velocity: np.ndarray = batch_field()
+    bristle: np.ndarray = batch_field()
 
 
 def stribeck_curve(velocity: np.ndarray, p: LuGreParams) -> np.ndarray:
