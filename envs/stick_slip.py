@@ -426,12 +426,12 @@ class StickSlipEnv(TaskEnv):
 
     | Observation | Name | Width | Unit | Scaling | Bound |
     |---|---|---|---|---|---|
-    | tracking error e = x_d − x (measured position) | `error` | 1 | m | signed log10(1 + |x|/1e-06) / 6 | ±1.5 |
-    | error rate ė | `error_rate` | 1 | m/s | signed log10(1 + |x|/1e-06) / 7 | ±1.5 |
+    | tracking error e = x_d − x (measured position) | `error` | 1 | m | sgn(x) log10(1 + abs(x)/1e-06) / 6 | ±1.5 |
+    | error rate ė | `error_rate` | 1 | m/s | sgn(x) log10(1 + abs(x)/1e-06) / 7 | ±1.5 |
     | reference position x_d | `reference_position` | 1 | m | / 10 | ±5 |
     | reference velocity ẋ_d | `reference_velocity` | 1 | m/s | / 10 | ±5 |
     | reference acceleration ẍ_d | `reference_accel` | 1 | m/s² | / 20 | ±5 |
-    | velocity v | `velocity` | 1 | m/s | signed log10(1 + |x|/1e-06) / 7 | ±1.5 |
+    | velocity v | `velocity` | 1 | m/s | sgn(x) log10(1 + abs(x)/1e-06) / 7 | ±1.5 |
     | previous (clipped) action | `previous_action` | 1 | – | 1 | ±1 |
 
     ## Rewards

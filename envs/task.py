@@ -115,7 +115,8 @@ class LogScale:
         return np.sign(scaled) * self.unit * (10.0 ** (np.abs(scaled) * self.decades) - 1.0)
 
     def __str__(self) -> str:
-        return f"signed log10(1 + |x|/{self.unit:g}) / {self.decades:g}"
+        # No "|" (the docstring tables are Markdown): x ↦ sgn(x)·log10(1 + abs(x)/unit)/decades.
+        return f"sgn(x) log10(1 + abs(x)/{self.unit:g}) / {self.decades:g}"
 
 
 @dataclass(frozen=True)

@@ -484,7 +484,7 @@ class TractionEnv(TaskEnv):
     |---|---|---|---|---|---|
     | vehicle speed V | `speed` | 1 | m/s | / 20 | ±5 |
     | wheel speed r·ω of each driven axle | `wheel_speed` | A | m/s | / 20 | ±5 |
-    | longitudinal acceleration (accelerometer, mean over the control period) | `accel` | 1 | m/s² | / 9.81 | ±5 |
+    | longitudinal acceleration (accelerometer, mean over the period) | `accel` | 1 | m/s² | / 9.81 | ±5 |
     | slip ratio of each driven axle, from the measured speeds | `slip` | A | – | 1 | ±1 |
     | previous (clipped) action | `previous_action` | A | – | 1 | ±1 |
 

@@ -56,7 +56,8 @@ def test_the_keywords_and_the_table_come_from_the_layout():
     assert table[0].startswith("| Observation | Name | Width |")
     assert "| wheel speeds | `wheel` | A | m/s | / 20 | ±5 |" in table
     assert "| optional block | `extra` | F | – | / S | ±2 |" in table
-    assert "signed log10" in LAYOUT.table()
+    assert "sgn(x) log10(1 + abs(x)/1e-09) / 7" in LAYOUT.table()
+    assert all(line.count("|") == 7 for line in LAYOUT.table().splitlines())  # no "|" inside a cell
     with pytest.raises(ValueError, match="not declared"):
         ObservationLayout((Block("x", "x", "m", 1.0, 1.0, "N"),))
     with pytest.raises(ValueError, match="needs values"):
