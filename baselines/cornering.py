@@ -33,14 +33,6 @@ from envs.core.control.slip_control import pi_torque, src_gains
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle
 from envs.core.tires.curves import wheel_speed_for_slip
 from envs.core.vehicles.planar import PlanarGeometry, wheel_kinematics
-from envs.cornering import (
-    CURVATURE_SCALE,
-    HEADING_SCALE,
-    LATERAL_SPEED_SCALE,
-    SLIP_ANGLE_SCALE,
-    SPEED_SCALE,
-    YAW_RATE_SCALE,
-)
 
 #: Wheel → axle (FL, FR front; RL, RR rear).
 AXLE_OF_WHEEL = np.array([0, 0, 1, 1])
@@ -50,8 +42,8 @@ class Conventional:
     """Fixed-slip SRC (λ* = ±λp0 on every wheel) with path-following steering.
 
     Args:
-        env: the (vector) env; reads the car's public data, the steering range, the lane
-            width, the preview distances, the control period and the tire's nominal λp0.
+        env: the (vector) env; reads the car's public data, the observation layout, the
+            steering range, the preview distances, the control period and the tire's nominal λp0.
         lambda_p0: the slip target's magnitude; default the env's `lambda_p0` (the tire's
             nominal peak slip, public data like the car's).
         natural_frequency, damping: the SRC's closed-loop double pole (15 rad/s, ζ = 1).
@@ -80,13 +72,13 @@ class Conventional:
         self.car = vehicle
         self.geometry = PlanarGeometry.of(vehicle)
         self.dt = env.dt
+        self.observation = env.observation_layout
         self.lambda_p0 = float(config["lambda_p0"] if lambda_p0 is None else lambda_p0)
         if not 0.0 < self.lambda_p0 < 0.9:
             raise ValueError(f"lambda_p0={lambda_p0!r} is invalid: expected a slip ratio in (0, 0.9)")
         self.kp, self.ki = src_gains(vehicle, AXLE_OF_WHEEL, self.lambda_p0, natural_frequency, damping, 4)
         self.gains = (lateral_gain, heading_gain, yaw_rate_gain)
         self.angle_max = config["steer_angle_max"]
-        self.half_width = 0.5 * config["lane_width"]
         self.preview = np.asarray(config["preview_distances"])
         distance = vehicle.l_front if feedforward_distance is None else float(feedforward_distance)
         # Linear interpolation weights of a point among the preview points: the feedforward's
@@ -106,42 +98,31 @@ class Conventional:
     def episode_done(self, done: np.ndarray) -> None:
         self.integral[done] = 0.0
 
-    def decode(self, obs: np.ndarray) -> dict[str, np.ndarray]:
-        """The observation in physical units (see `CorneringEnv`'s table)."""
-        k = len(self.preview)
-        return {
-            "vx": obs[:, 0] * SPEED_SCALE,
-            "vy": obs[:, 1] * LATERAL_SPEED_SCALE,
-            "yaw_rate": obs[:, 2] * YAW_RATE_SCALE,
-            "wheel_speed": obs[:, 3:7] * SPEED_SCALE,
-            "steer": obs[:, 7] * self.angle_max,
-            "lateral": obs[:, 10] * self.half_width,
-            "heading_error": obs[:, 11] * HEADING_SCALE,
-            "curvature": obs[:, 12 : 12 + k] / CURVATURE_SCALE,
-            "slip_angle": obs[:, 16 + k : 20 + k] * SLIP_ANGLE_SCALE,
-            "sign": obs[:, 20 + k],
-        }
-
     def slip_targets(self, signals: dict[str, np.ndarray]) -> np.ndarray:
-        """λ* per wheel (N, 4): ±λp0 everywhere."""
-        return np.repeat(signals["sign"][:, None] * self.lambda_p0, 4, axis=1)
+        """λ* per wheel (N, 4): ±λp0 everywhere (`signals`: the observation decoded by name)."""
+        return np.repeat(signals["direction"][:, None] * self.lambda_p0, 4, axis=1)
 
     def steering(self, signals: dict[str, np.ndarray]) -> np.ndarray:
         """Steering command δ* [rad] (N,)."""
         lateral_gain, heading_gain, yaw_rate_gain = self.gains
-        curvature = signals["curvature"] @ self.feedforward_weights
-        speed = np.maximum(np.hypot(signals["vx"], signals["vy"]), 1.0)
+        vx, vy = signals["forward_velocity"], signals["lateral_velocity"]
+        curvature = signals["curvature_preview"] @ self.feedforward_weights
+        speed = np.maximum(np.hypot(vx, vy), 1.0)
         # The course (velocity direction) relative to the lane: heading error plus sideslip.
-        error = signals["heading_error"] + np.arctan2(signals["vy"], np.maximum(signals["vx"], 0.1))
-        front_offset = signals["lateral"] + self.car.l_front * np.sin(error)
+        error = signals["heading_error"] + np.arctan2(vy, np.maximum(vx, 0.1))
+        front_offset = signals["lateral_offset"] + self.car.l_front * np.sin(error)
         feedback = -heading_gain * error - np.arctan(lateral_gain * front_offset / speed)
-        yaw_rate_error = speed * (signals["curvature"] @ self.current_weights) - signals["yaw_rate"]
+        yaw_rate_error = speed * (signals["curvature_preview"] @ self.current_weights) - signals["yaw_rate"]
         return self.car.wheelbase * curvature + feedback + yaw_rate_gain * yaw_rate_error
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        signals = self.decode(np.asarray(obs, dtype=np.float64))
+        signals = self.observation.decode(obs)
         _, contact_speed, _, _ = wheel_kinematics(
-            signals["vx"], signals["vy"], signals["yaw_rate"], signals["steer"], self.geometry
+            signals["forward_velocity"],
+            signals["lateral_velocity"],
+            signals["yaw_rate"],
+            signals["steer"],
+            self.geometry,
         )
         reference = wheel_speed_for_slip(contact_speed, self.slip_targets(signals))
         torque_max = np.maximum(self.geometry.torque_max, 1e-9)
@@ -161,5 +142,5 @@ class LambdaMethod(Conventional):
     name = "lambda_method"
 
     def slip_targets(self, signals: dict[str, np.ndarray]) -> np.ndarray:
-        braking = (signals["sign"] < 0)[:, None]
+        braking = (signals["direction"] < 0)[:, None]
         return lambda_method_slip_for_angle(signals["slip_angle"], self.lambda_p0, braking)

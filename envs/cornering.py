@@ -3,12 +3,13 @@ in-wheel motors (Fuse-thesis chapters 5–6, the FPEV2-Kanon's cornering experim
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import (
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
@@ -24,23 +25,31 @@ from envs.config import (
     with_domain,
 )
 from envs.core import rng
+from envs.core.batch import BatchState, batch_field
 from envs.core.constants import GRAVITY
 from envs.core.limits.cornering import arc_limit, path_acceleration
 from envs.core.roads.track import build_track, curvature_at, lane_coordinates, mu_at
 from envs.core.tires.combined_slip import TIRE_MODELS, TireParams, workload
 from envs.core.tires.curves import slip_ratio
-from envs.core.vehicles.planar import PlanarGeometry, PlanarState, planar_step, steady_cornering, wheel_kinematics
+from envs.core.vehicles.planar import (
+    PlanarGeometry,
+    PlanarRecord,
+    PlanarState,
+    planar_step,
+    steady_cornering,
+    wheel_kinematics,
+)
 from envs.core.vehicles.presets import VehicleParams
 from envs.core.vehicles.steering import SERVOS, SteeringColumn, SteeringParams
-from envs.task import public_data
+from envs.task import Block, ObservationLayout, StagedTask, public_data
 
 #: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
-#: [rad], curvature × length [m], slip angle [rad].
+#: [rad], curvature [1/m] (stored × 10 m), slip angle [rad].
 SPEED_SCALE = 10.0
 LATERAL_SPEED_SCALE = 2.0
 YAW_RATE_SCALE = 1.0
 HEADING_SCALE = 0.5
-CURVATURE_SCALE = 10.0
+CURVATURE_SCALE = 0.1
 SLIP_ANGLE_SCALE = 0.2
 #: Uniform draws per reset and environment: radius, μmax, entry speed, direction, turn side.
 RESET_DRAWS = 5
@@ -96,9 +105,36 @@ with_domain(_distances, Domain("examples", examples=((0.0,), (0.0, 2.0, 4.0, 8.0
 _mu_or_none = optional(number(0.05, 2.0))
 
 
-#: Keywords that shape the observation (the curvature preview points): an agent is scored on an
-#: env built with the values it was trained with.
-OBSERVATION_KEYWORDS = ("preview_distances",)
+#: The observation (never μmax), K = len(`preview_distances`) curvature preview points; the steering
+#: angle is scaled by δ_max = `steer_angle_max`, the lateral offset by half the lane width w/2 =
+#: `lane_width`/2. The keywords that set K, δ_max and w/2 shape the observation: an agent is scored on
+#: an env built with the values it was trained with.
+OBSERVATION = ObservationLayout(
+    (
+        Block("forward_velocity", "body velocity v_x (forward)", "m/s", SPEED_SCALE, 5.0),
+        Block("lateral_velocity", "body velocity v_y (left)", "m/s", LATERAL_SPEED_SCALE, 5.0),
+        Block("yaw_rate", "yaw rate r", "rad/s", YAW_RATE_SCALE, 5.0),
+        Block("wheel_speed", "wheel rim speeds r_w ω (FL, FR, RL, RR)", "m/s", SPEED_SCALE, 5.0, 4),
+        Block("steer", "steering angle δ", "rad", "δ_max", 1.0),
+        Block("long_accel", "measured acceleration a_x (body frame)", "m/s²", GRAVITY, 5.0),
+        Block("lat_accel", "measured acceleration a_y (body frame)", "m/s²", GRAVITY, 5.0),
+        Block("lateral_offset", "lateral offset from the lane centre (left +)", "m", "(w/2)", 5.0),
+        Block("heading_error", "heading error ψ − ψ_lane", "rad", HEADING_SCALE, 5.0),
+        Block(
+            "curvature_preview",
+            "lane curvature at `preview_distances` ahead (left +)",
+            "1/m",
+            CURVATURE_SCALE,
+            5.0,
+            "K",
+        ),
+        Block("slip", "slip ratios from the measured speeds (eq. 2-15)", "–", 1.0, 1.0, 4),
+        Block("slip_angle", "slip angles from the measured velocities, yaw rate, δ", "rad", SLIP_ANGLE_SCALE, 5.0, 4),
+        Block("direction", "scenario direction: +1 traction, −1 braking", "–", 1.0, 1.0),
+        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0, 5),
+    ),
+    sizes={"K": ("preview_distances",), "δ_max": ("steer_angle_max",), "(w/2)": ("lane_width",)},
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -194,51 +230,70 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     check_rates("Cornering-v0", config)
     if config["simulation_frequency"] < 500:
         raise ValueError(
-            f"Cornering-v0: simulation_frequency={config['simulation_frequency']} is invalid: the wheel slip dynamics need a physics step of at most 2 ms (>= 500 Hz)"
+            f"Cornering-v0: simulation_frequency={config['simulation_frequency']} is invalid: "
+            "the wheel slip dynamics need a physics step of at most 2 ms (>= 500 Hz)"
         )
     worst = config["entry_speed"][1] ** 2 / (config["radius"][0] * config["mu_max"][0] * GRAVITY)
     if worst > MAX_ENTRY_UTILIZATION:
         raise ValueError(
-            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, mu_max={config['mu_max']} are invalid: "
-            f"the fastest entry on the tightest, most slippery arc needs V²/R = {worst:.2f} μmax g, expected at most {MAX_ENTRY_UTILIZATION}"
+            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, "
+            f"mu_max={config['mu_max']} are invalid: the fastest entry on the tightest, most slippery arc "
+            f"needs V²/R = {worst:.2f} μmax g, expected at most {MAX_ENTRY_UTILIZATION}"
         )
     vehicle = build_vehicle(config)
     speed, radius, mu = config["entry_speed"][1], config["radius"][0], config["mu_max"][0]
     left = float(path_acceleration(np.array([speed]), radius, mu, 1.0, specific_resistance(vehicle))[0])
     if left < MIN_ENTRY_ACCEL:
         raise ValueError(
-            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, mu_max={config['mu_max']} with the "
-            f"driving resistance of vehicle/vehicle_params are invalid: the fastest entry on the tightest, most slippery arc "
+            f"Cornering-v0: entry_speed={config['entry_speed']}, radius={config['radius']}, "
+            f"mu_max={config['mu_max']} with the driving resistance of vehicle/vehicle_params are invalid: "
+            "the fastest entry on the tightest, most slippery arc "
             f"leaves {left:.3f} m/s² along the path after the driving resistance, expected at least {MIN_ENTRY_ACCEL}"
         )
     if vehicle.wheelbase / radius > MAX_ENTRY_STEER * config["steer_angle_max"]:
         raise ValueError(
-            f"Cornering-v0: radius={config['radius']} is invalid for the wheelbase of vehicle/vehicle_params: the {vehicle.name} needs "
-            f"about wheelbase/R = {vehicle.wheelbase / radius:.2f} rad of steering on it, more than {MAX_ENTRY_STEER} of "
-            f"steer_angle_max={config['steer_angle_max']}"
+            f"Cornering-v0: radius={config['radius']} is invalid for the wheelbase of vehicle/vehicle_params: "
+            f"the {vehicle.name} needs about wheelbase/R = {vehicle.wheelbase / radius:.2f} rad of steering on it, "
+            f"more than {MAX_ENTRY_STEER} of steer_angle_max={config['steer_angle_max']}"
         )
     if config["stop_speed"] >= config["entry_speed"][0]:
         raise ValueError(
-            f"Cornering-v0: stop_speed={config['stop_speed']} is invalid: it must be below the entry speed {config['entry_speed']}"
+            f"Cornering-v0: stop_speed={config['stop_speed']} is invalid: "
+            f"it must be below the entry speed {config['entry_speed']}"
         )
     return config
 
 
-def observation_size(config: dict[str, Any]) -> int:
-    return 12 + len(config["preview_distances"]) + 8 + 1 + 5
+@dataclass
+class Episode(BatchState):
+    """Per-episode state besides the car's and the corner's: the last command, the last step's
+    tire workloads (FL, FR, RL, RR), the metrics' running sums and peaks, and the section's end
+    (time, speed and arc length from the arc's start; the end speed starts at the entry speed)."""
+
+    previous_action: np.ndarray = batch_field((5,))
+    workload: np.ndarray = batch_field((4,))
+    workload_sum: np.ndarray = batch_field((4,))
+    max_lateral: np.ndarray = batch_field()
+    steer_error_sum: np.ndarray = batch_field()
+    off_road: np.ndarray = batch_field(fill=False, dtype=bool)
+    completed: np.ndarray = batch_field(fill=False, dtype=bool)
+    end_time: np.ndarray = batch_field()
+    end_speed: np.ndarray = batch_field()
+    end_s: np.ndarray = batch_field()
 
 
-def observation_bounds(config: dict[str, Any]) -> np.ndarray:
-    """Upper bounds of the observation (the lower ones are their negatives); obs are clipped."""
-    preview = len(config["preview_distances"])
-    high = np.full(observation_size(config), 5.0, dtype=np.float32)
-    high[7] = 1.0  # steering angle over its range
-    high[12 + preview : 12 + preview + 4] = 1.0  # slip ratios
-    high[-6:] = 1.0  # direction and previous action
-    return high
+@dataclass(frozen=True)
+class StepRecord:
+    """What one control period leaves for the later stages: the physics' substep means and the
+    lane coordinates before the step (the section's end is interpolated inside the step)."""
+
+    planar: PlanarRecord
+    s_before: np.ndarray
+    speed_before: np.ndarray
+    off_road: np.ndarray
 
 
-class CorneringTask:
+class CorneringTask(StagedTask):
     """Batched task logic of Cornering-v0; the single env is a batch of one."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
@@ -267,23 +322,19 @@ class CorneringTask:
         )
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
-        self.entry_speed, self.sign = zeros(), np.ones(num_envs)
+        self.entry_speed, self.sign = zeros(), np.ones(num_envs)  # the corner: V_e, +1 traction / −1 braking
         self.s, self.lateral, self.heading_error, self.speed = zeros(), zeros(), zeros(), zeros()
-        self.prev_action = np.zeros((num_envs, 5))
-        self.eta_sum = np.zeros((num_envs, 4))
-        self.eta = np.zeros((num_envs, 4))
-        self.max_lateral = zeros()
-        self.steer_error_sum = zeros()
-        self.end_time, self.end_speed, self.end_s = zeros(), zeros(), zeros()
-        self.off_road, self.completed = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
+        self.episode = Episode.zeros(num_envs)
         self.oracle = {key: zeros() for key in ("exit_speed", "section_time", "mean_long_accel")}
         self.oracle_cache: dict[tuple[float, float, float, bool], dict[str, float]] = {}
-        self.last_record: Any = None
+        self.last_record: PlanarRecord | None = None
         self.trail = np.zeros((num_envs, TRAIL_LENGTH, 2))  # recent CG positions, for rendering
-        self.obs = np.zeros((num_envs, observation_size(config)), dtype=np.float32)
-        self.obs_high = observation_bounds(config)
+        self.observation_layout = OBSERVATION.resolve(
+            K=len(self.preview), **{"δ_max": self.steering.angle_max, "(w/2)": self.half_width}
+        )
+        self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (5,), np.float32)
-        self.single_observation_space = box(self.obs_high)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("limit_ratio", 1.0)
         self._check_steady_start()
 
@@ -304,13 +355,11 @@ class CorneringTask:
                 f"Cornering-v0: vehicle/vehicle_params, tire_model={self.model!r}, lambda_p0={cfg['lambda_p0']}, "
                 f"phi={cfg['phi']}, entry_speed={cfg['entry_speed']}, radius={cfg['radius']}, mu_max={cfg['mu_max']} "
                 "are invalid: the car has no steady turn at some "
-                "entry (its inner wheels lift or its tires saturate: e.g. a high CG over a short wheelbase or narrow track)"
+                "entry (its inner wheels lift or its tires saturate: "
+                "e.g. a high CG over a short wheelbase or narrow track)"
             ) from None
 
     # ---------------------------------------------------------------- reset
-    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
-        self.streams[index] = rng.seed_states(seeds)
-
     @property
     def arc_start(self) -> np.ndarray:
         return self.track.start_s[:, ARC]
@@ -336,26 +385,18 @@ class CorneringTask:
         self._build_tracks(index, curvature, mu)
         self.tire.mu_max[index] = mu[:, None]
         tire = self.tire.take(index)
-        start = steady_cornering(self.model, self.car, self.geometry, tire, speed, curvature)
-        for name, value in vars(start).items():
-            getattr(self.state, name)[index] = value
+        self.state.assign(index, steady_cornering(self.model, self.car, self.geometry, tire, speed, curvature))
         self.steps[index] = 0
-        self.prev_action[index] = 0.0
-        self.eta_sum[index] = 0.0
-        self.eta[index] = 0.0
-        self.max_lateral[index] = 0.0
-        self.steer_error_sum[index] = 0.0
+        self.episode.clear(index)
+        self.episode.end_speed[index] = speed
         if self.last_record is not None:  # no forces yet in the new episodes' frames and traces
-            for value in vars(self.last_record).values():
-                value[index] = 0.0
+            self.last_record.clear(index)
         if isinstance(self.steering, SteeringColumn):
             self.steering.clear(index)
-        self.off_road[index], self.completed[index] = False, False
-        self.end_time[index], self.end_speed[index], self.end_s[index] = 0.0, speed, 0.0
         self._solve_oracle(index, speed, radius, mu, braking)
         self._locate(index)
         self.trail[index] = np.stack([self.state.x[index], self.state.y[index]], axis=1)[:, None, :]
-        self._observe(index, reset=True)
+        self.observe(index, None)
 
     def _solve_oracle(
         self, index: np.ndarray, speed: np.ndarray, radius: np.ndarray, mu: np.ndarray, braking: np.ndarray
@@ -384,9 +425,7 @@ class CorneringTask:
         kappa = np.stack([np.zeros(n), curvature, np.zeros(n)], axis=1)
         exit_mu = mu if cfg["mu_exit"] is None else np.full(n, cfg["mu_exit"])
         friction = np.stack([mu, mu, exit_mu], axis=1)
-        rows = build_track(lengths, kappa, friction, x0=-cfg["approach_length"])
-        for name, value in vars(rows).items():
-            getattr(self.track, name)[index] = value
+        self.track.assign(index, build_track(lengths, kappa, friction, x0=-cfg["approach_length"]))
 
     def _locate(self, index: Any) -> None:
         """Lane coordinates and speed of rows `index` from the state."""
@@ -397,10 +436,15 @@ class CorneringTask:
         )
         self.speed[index] = np.hypot(st.vx[index], st.vy[index])
 
-    # ---------------------------------------------------------------- step
+    # ---------------------------------------------------------------- step stages
     def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.clip(action, -1.0, 1.0)
+        """The staged step (`StagedTask.step`); a row that terminates on its last step is not also
+        truncated (its section ended by itself)."""
+        obs, reward, terminated, truncated, reward_terms = super().step(action)
+        return obs, reward, terminated, truncated & ~terminated, reward_terms
+
+    def advance(self, action: np.ndarray) -> StepRecord:
+        """Wheel torques and steering → physics substeps; the new lane coordinates."""
         # Each wheel's μmax from the segment under it (wheel arc length ≈ s + x_i), per step.
         self.tire.mu_max[:] = mu_at(self.track, self.s[:, None] + self.geometry.wheel_x)
         s_before, speed_before = self.s.copy(), self.speed.copy()
@@ -420,36 +464,49 @@ class CorneringTask:
             self.n_substeps,
         )
         self.last_record = record
-        self.steps += 1
-        self.prev_action = action
+        self.episode.previous_action[:] = action
         self._locate(slice(None))
-        self.trail[np.arange(self.num_envs), self.steps % TRAIL_LENGTH] = np.stack([self.state.x, self.state.y], axis=1)
-        self.eta = workload(record.fx, record.fy, self.tire.mu_max)
-        self.eta_sum += self.eta
-        self.max_lateral = np.maximum(self.max_lateral, np.abs(self.lateral))
-        self.steer_error_sum += (self.state.steer_reference - self.state.steer) ** 2
+        return StepRecord(record, s_before, speed_before, np.abs(self.lateral) > self.half_width)
 
-        off_road = np.abs(self.lateral) > self.half_width
+    def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
+        """Per-step reward components, each scaled to about 1 per episode (see the docstring)."""
+        cfg = self.config
+        arc_length = self.track.length[:, ARC]
+        cruise = self.entry_speed * self.dt
+        ds = self.s - record.s_before
+        # Traction: distance beyond cruising at the entry speed; braking: distance travelled.
+        progress = np.where(self.sign > 0, ds - cruise, -ds) / arc_length
+        accel = self.sign * (self.speed - record.speed_before) / self.entry_speed
+        time_share = cruise / arc_length
+        lateral = -time_share * (np.minimum(np.abs(self.lateral), self.half_width) / cfg["path_tolerance"]) ** 2
+        return {
+            "reward_progress": cfg["progress_weight"] * progress,
+            "reward_accel": cfg["accel_weight"] * accel,
+            "reward_lateral": cfg["lateral_weight"] * lateral,
+            "reward_off_road": -cfg["off_road_penalty"] * record.off_road,
+        }
+
+    def terminated(self, record: StepRecord) -> np.ndarray:
+        """Off the lane, past the arc's end, or (braking) stopped; the section's end of the rows
+        that end now, truncated ones included."""
+        episode, off_road = self.episode, record.off_road
         passed = self.s >= self.arc_end
         stopped = (self.sign < 0) & (self.speed <= self.config["stop_speed"])
         finished = (passed | stopped) & ~off_road
-        self._end_section(finished | off_road, passed, s_before, speed_before)
-        self.off_road |= off_road
-        self.completed |= finished
+        self._end_section(finished | off_road, passed, record)
+        episode.off_road |= off_road
+        episode.completed |= finished
         terminated = finished | off_road
         truncated = (self.steps >= self.max_steps) & ~terminated
-        self._end_section(truncated, np.zeros_like(truncated), s_before, speed_before)
-        parts = self._reward_terms(s_before, speed_before, off_road)
-        self._observe(slice(None))
-        return self.obs, sum(parts.values()), terminated, truncated, parts
+        self._end_section(truncated, np.zeros_like(truncated), record)
+        return terminated
 
-    def _end_section(
-        self, rows: np.ndarray, at_arc_end: np.ndarray, s_before: np.ndarray, speed_before: np.ndarray
-    ) -> None:
+    def _end_section(self, rows: np.ndarray, at_arc_end: np.ndarray, record: StepRecord) -> None:
         """Record the end time, speed and arc length of rows ending now, interpolated inside
         the last step to where s reached the arc's end or the speed the stop speed."""
         if not rows.any():
             return
+        s_before, speed_before = record.s_before, record.speed_before
         ds = self.s - s_before
         dv = speed_before - self.speed
         to_end = np.where(ds > 1e-12, (self.arc_end - s_before) / np.where(ds > 1e-12, ds, 1.0), 1.0)
@@ -465,40 +522,17 @@ class CorneringTask:
         time = (self.steps - 1 + fraction) * self.dt
         speed = speed_before - fraction * dv
         s = s_before + fraction * ds
-        self.end_time = np.where(rows, time, self.end_time)
-        self.end_speed = np.where(rows, speed, self.end_speed)
-        self.end_s = np.where(rows, s - self.arc_start, self.end_s)
+        episode = self.episode
+        episode.end_time = np.where(rows, time, episode.end_time)
+        episode.end_speed = np.where(rows, speed, episode.end_speed)
+        episode.end_s = np.where(rows, s - self.arc_start, episode.end_s)
 
-    def _reward_terms(
-        self, s_before: np.ndarray, speed_before: np.ndarray, off_road: np.ndarray
-    ) -> dict[str, np.ndarray]:
-        """Per-step reward components, each scaled to about 1 per episode (see the docstring)."""
-        cfg = self.config
-        arc_length = self.track.length[:, ARC]
-        cruise = self.entry_speed * self.dt
-        ds = self.s - s_before
-        # Traction: distance beyond cruising at the entry speed; braking: distance travelled.
-        progress = np.where(self.sign > 0, ds - cruise, -ds) / arc_length
-        accel = self.sign * (self.speed - speed_before) / self.entry_speed
-        time_share = cruise / arc_length
-        lateral = -time_share * (np.minimum(np.abs(self.lateral), self.half_width) / cfg["path_tolerance"]) ** 2
-        return {
-            "reward_progress": cfg["progress_weight"] * progress,
-            "reward_accel": cfg["accel_weight"] * accel,
-            "reward_lateral": cfg["lateral_weight"] * lateral,
-            "reward_off_road": -cfg["off_road_penalty"] * off_road,
-        }
-
-    def step_info(self) -> dict[str, np.ndarray]:
-        """Per-step info: the control period `dt`."""
-        return {"dt": self.dt_column.copy()}
-
-    def _observe(self, index: Any, reset: bool = False) -> None:
-        """Sensors → scaled observation rows (noise-free at reset)."""
+    def observe(self, index: Any, record: StepRecord | None) -> None:
+        """Sensors → scaled observation rows (noise-free at reset, record None)."""
         st = self.state
         vx, vy, yaw_rate = st.vx[index], st.vy[index], st.yaw_rate[index]
         wheel, ax, ay = st.wheel_speed[index], st.ax[index], st.ay[index]
-        if not reset and any(self.noise):
+        if record is not None and any(self.noise):
             self.streams, z = rng.normal(self.streams, 9)
             vx, vy = vx + self.noise[0] * z[:, 0], vy + self.noise[0] * z[:, 1]
             wheel = wheel + self.noise[0] * z[:, 2:6]
@@ -506,45 +540,61 @@ class CorneringTask:
             ax, ay = ax + self.noise[2] * z[:, 7], ay + self.noise[2] * z[:, 8]
         _, contact_speed, slip_angle, _ = wheel_kinematics(vx, vy, yaw_rate, st.steer[index], self.geometry)
         ahead = self.s[index][:, None] + self.preview
-        k = len(self.preview)
-        obs = self.obs
-        obs[index, 0] = vx / SPEED_SCALE
-        obs[index, 1] = vy / LATERAL_SPEED_SCALE
-        obs[index, 2] = yaw_rate / YAW_RATE_SCALE
-        obs[index, 3:7] = wheel / SPEED_SCALE
-        obs[index, 7] = st.steer[index] / self.steering.angle_max
-        obs[index, 8] = ax / GRAVITY
-        obs[index, 9] = ay / GRAVITY
-        obs[index, 10] = self.lateral[index] / self.half_width
-        obs[index, 11] = self.heading_error[index] / HEADING_SCALE
-        obs[index, 12 : 12 + k] = curvature_at(self.track.take(index), ahead) * CURVATURE_SCALE
-        obs[index, 12 + k : 16 + k] = slip_ratio(wheel, contact_speed)
-        obs[index, 16 + k : 20 + k] = slip_angle / SLIP_ANGLE_SCALE
-        obs[index, 20 + k] = self.sign[index]
-        obs[index, 21 + k :] = self.prev_action[index]
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, -self.obs_high, out=obs)
+        self.observation_layout.write(
+            self.obs,
+            index,
+            forward_velocity=vx,
+            lateral_velocity=vy,
+            yaw_rate=yaw_rate,
+            wheel_speed=wheel,
+            steer=st.steer[index],
+            long_accel=ax,
+            lat_accel=ay,
+            lateral_offset=self.lateral[index],
+            heading_error=self.heading_error[index],
+            curvature_preview=curvature_at(self.track.take(index), ahead),
+            slip=slip_ratio(wheel, contact_speed),
+            slip_angle=slip_angle,
+            direction=self.sign[index],
+            previous_action=self.episode.previous_action[index],
+        )
+
+    def accumulate(self, record: StepRecord) -> None:
+        """The travelled path; each tire's workload, its sum, the peak lateral error and the
+        steering error's square sum."""
+        episode = self.episode
+        self.trail[np.arange(self.num_envs), self.steps % TRAIL_LENGTH] = np.stack([self.state.x, self.state.y], axis=1)
+        episode.workload = workload(record.planar.fx, record.planar.fy, self.tire.mu_max)
+        episode.workload_sum += episode.workload
+        episode.max_lateral = np.maximum(episode.max_lateral, np.abs(self.lateral))
+        episode.steer_error_sum += (self.state.steer_reference - self.state.steer) ** 2
+
+    def step_info(self) -> dict[str, np.ndarray]:
+        """Per-step info: the control period `dt`."""
+        return {"dt": self.dt_column.copy()}
 
     # ---------------------------------------------------------------- metrics
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics of rows `index` over the arc section (episode end)."""
-        time = np.maximum(self.end_time[index], 1e-9)
-        mean_accel = self.sign[index] * (self.end_speed[index] - self.entry_speed[index]) / time
-        per_tire = self.eta_sum[index] / np.maximum(self.steps[index], 1)[:, None]
-        oracle_accel = self.sign[index] * self.oracle["mean_long_accel"][index]
-        on_path = self.max_lateral[index] <= self.config["path_tolerance"]
-        scored = self.completed[index] & on_path  # completed sections never left the lane
+        episode = self.episode.take(index)
+        sign = self.sign[index]
+        time = np.maximum(episode.end_time, 1e-9)
+        mean_accel = sign * (episode.end_speed - self.entry_speed[index]) / time
+        per_tire = episode.workload_sum / np.maximum(self.steps[index], 1)[:, None]
+        oracle_accel = sign * self.oracle["mean_long_accel"][index]
+        on_path = episode.max_lateral <= self.config["path_tolerance"]
+        scored = episode.completed & on_path  # completed sections never left the lane
         return {
             "mean_long_accel": mean_accel,
-            "exit_speed": self.end_speed[index].copy(),
-            "section_time": self.end_time[index].copy(),
-            "section_distance": self.end_s[index].copy(),
-            "max_lateral_error": self.max_lateral[index].copy(),
-            "rms_steer_error": np.sqrt(self.steer_error_sum[index] / np.maximum(self.steps[index], 1)),
+            "exit_speed": episode.end_speed,
+            "section_time": episode.end_time,
+            "section_distance": episode.end_s,
+            "max_lateral_error": episode.max_lateral,
+            "rms_steer_error": np.sqrt(episode.steer_error_sum / np.maximum(self.steps[index], 1)),
             "mean_workload": per_tire.mean(axis=1),
             "min_workload": per_tire.min(axis=1),
-            "off_road": self.off_road[index].astype(np.float64),
-            "completed": self.completed[index].astype(np.float64),
+            "off_road": episode.off_road.astype(np.float64),
+            "completed": episode.completed.astype(np.float64),
             "oracle_mean_long_accel": oracle_accel,
             "oracle_exit_speed": self.oracle["exit_speed"][index].copy(),
             "oracle_section_time": self.oracle["section_time"][index].copy(),
@@ -570,7 +620,7 @@ class CorneringTask:
             "slip": zeros if record is None else record.slip.copy(),
             "slip_angle": zeros if record is None else record.slip_angle.copy(),
             "normal_load": zeros if record is None else record.load.copy(),
-            "workload": self.eta.copy(),
+            "workload": self.episode.workload.copy(),
             "motor_torque": st.motor_torque.copy(),
         }
 
@@ -628,22 +678,26 @@ class CorneringEnv(TaskEnv):
     ## Observation Space
 
     `Box(-high, high, (26 + K,), float32)`, K = len(`preview_distances`) (5), clipped to the
-    bounds; never μmax. Measured signals carry the configured noise.
+    bounds; never μmax. Measured signals carry the configured noise. The blocks in vector order
+    (an entry is the physical value divided by its scaling, δ_max = `steer_angle_max`, w =
+    `lane_width`; `env.observation_layout.decode(obs)` gives the values back by name):
 
-    | Index | Observation | Unit | Scaling | Bound |
-    |---|---|---|---|---|
-    | 0, 1 | body velocities v_x (forward), v_y (left) | m/s | / 10, / 2 | ±5 |
-    | 2 | yaw rate r | rad/s | / 1 | ±5 |
-    | 3–6 | wheel rim speeds r_w ω (FL, FR, RL, RR) | m/s | / 10 | ±5 |
-    | 7 | steering angle δ | rad | / `steer_angle_max` | ±1 |
-    | 8, 9 | measured accelerations a_x, a_y (body frame) | m/s² | / g | ±5 |
-    | 10 | lateral offset from the lane centre (left +) | m | / (`lane_width`/2) | ±5 |
-    | 11 | heading error ψ − ψ_lane | rad | / 0.5 | ±5 |
-    | 12 … 11+K | lane curvature at `preview_distances` ahead (left +) | 1/m | × 10 m | ±5 |
-    | 12+K … 15+K | slip ratios from the measured speeds (eq. 2-15) | – | 1 | ±1 |
-    | 16+K … 19+K | slip angles from the measured velocities, yaw rate, δ | rad | / 0.2 | ±5 |
-    | 20+K | scenario direction: +1 traction, −1 braking | – | 1 | ±1 |
-    | 21+K … 25+K | previous (clipped) action | – | 1 | ±1 |
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | body velocity v_x (forward) | `forward_velocity` | 1 | m/s | / 10 | ±5 |
+    | body velocity v_y (left) | `lateral_velocity` | 1 | m/s | / 2 | ±5 |
+    | yaw rate r | `yaw_rate` | 1 | rad/s | 1 | ±5 |
+    | wheel rim speeds r_w ω (FL, FR, RL, RR) | `wheel_speed` | 4 | m/s | / 10 | ±5 |
+    | steering angle δ | `steer` | 1 | rad | / δ_max | ±1 |
+    | measured acceleration a_x (body frame) | `long_accel` | 1 | m/s² | / 9.81 | ±5 |
+    | measured acceleration a_y (body frame) | `lat_accel` | 1 | m/s² | / 9.81 | ±5 |
+    | lateral offset from the lane centre (left +) | `lateral_offset` | 1 | m | / (w/2) | ±5 |
+    | heading error ψ − ψ_lane | `heading_error` | 1 | rad | / 0.5 | ±5 |
+    | lane curvature at `preview_distances` ahead (left +) | `curvature_preview` | K | 1/m | / 0.1 | ±5 |
+    | slip ratios from the measured speeds (eq. 2-15) | `slip` | 4 | – | 1 | ±1 |
+    | slip angles from the measured velocities, yaw rate, δ | `slip_angle` | 4 | rad | / 0.2 | ±5 |
+    | scenario direction: +1 traction, −1 braking | `direction` | 1 | – | 1 | ±1 |
+    | previous (clipped) action | `previous_action` | 5 | – | 1 | ±1 |
 
     ## Rewards
 

@@ -86,20 +86,20 @@ def test_baselines_read_the_env_observation_layout_and_set_slip_per_wheel():
         obs, *_ = vec.step(np.tile([0.2, 0.2, 0.2, 0.2, 0.3], (2, 1)))
     task = vec.unwrapped.task
     st = task.state
-    signals = lam.decode(np.asarray(obs, dtype=np.float64))
+    signals = vec.observation_layout.decode(obs)
     _, _, alpha, _ = wheel_kinematics(st.vx, st.vy, st.yaw_rate, st.steer, task.geometry)
     for key, true in (
-        ("vx", st.vx),
-        ("vy", st.vy),
+        ("forward_velocity", st.vx),
+        ("lateral_velocity", st.vy),
         ("yaw_rate", st.yaw_rate),
         ("wheel_speed", st.wheel_speed),
         ("steer", st.steer),
-        ("lateral", task.lateral),
+        ("lateral_offset", task.lateral),
         ("heading_error", task.heading_error),
         ("slip_angle", alpha),
     ):
         np.testing.assert_allclose(signals[key], true, rtol=1e-5, atol=1e-6)
-    np.testing.assert_array_equal(signals["sign"], task.sign)
+    np.testing.assert_array_equal(signals["direction"], task.sign)
     braking = (task.sign < 0)[:, None]
     np.testing.assert_allclose(
         lam.slip_targets(signals), lambda_method_slip_for_angle(alpha, 0.16, braking), rtol=1e-4, atol=1e-6

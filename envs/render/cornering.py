@@ -98,7 +98,7 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     lines = (
         f"{direction}  t = {task.steps[i] * task.dt:.2f} s",
         f"V = {task.speed[i]:.2f} m/s  e_y = {task.lateral[i]:+.2f} m",
-        f"mu_max = {task.tire.mu_max[i].mean():.2f}  workload = {task.eta[i].mean():.3f}",
+        f"mu_max = {task.tire.mu_max[i].mean():.2f}  workload = {task.episode.workload[i].mean():.3f}",
     )
     for k, text in enumerate(lines):
         canvas.blit(font.render(text, True, (255, 255, 255)), (8, 8 + 18 * k))

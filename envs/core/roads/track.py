@@ -13,38 +13,31 @@ counter-clockwise from x; the lateral offset is positive to the left of the lane
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+
+from envs.core.batch import BatchState, batch_field
 
 #: Tolerance [m] by which a point may lie beyond a segment's ends and still belong to it.
 END_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
-class Track:
-    """Segments of a batch of tracks: arrays (N, S). Unused trailing segments have zero length."""
+class Track(BatchState):
+    """Segments of a batch of tracks: arrays (N, S). Unused trailing segments have zero length.
+    `take(index)` gives rows `index` (a copy), `assign(index, rows)` writes rows."""
 
-    length: np.ndarray
-    curvature: np.ndarray
-    mu_max: np.ndarray
-    start_x: np.ndarray
-    start_y: np.ndarray
-    start_heading: np.ndarray
-    start_s: np.ndarray
+    length: np.ndarray = batch_field(("segments",))
+    curvature: np.ndarray = batch_field(("segments",))
+    mu_max: np.ndarray = batch_field(("segments",))
+    start_x: np.ndarray = batch_field(("segments",))
+    start_y: np.ndarray = batch_field(("segments",))
+    start_heading: np.ndarray = batch_field(("segments",))
+    start_s: np.ndarray = batch_field(("segments",))
 
     @property
     def total_length(self) -> np.ndarray:
         return (self.start_s + self.length)[:, -1]
-
-    def take(self, index: Any) -> "Track":
-        """The tracks of rows `index` (views for a slice)."""
-        return Track(
-            *(
-                getattr(self, name)[index]
-                for name in ("length", "curvature", "mu_max", "start_x", "start_y", "start_heading", "start_s")
-            )
-        )
 
 
 def build_track(

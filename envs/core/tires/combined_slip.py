@@ -38,6 +38,7 @@ from typing import Callable
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
 from envs.core.tires.curves import MF_SHAPE, magic_formula, magic_formula_stiffness
 
 TIRE_MODELS = ("lambda_method", "brush", "magic_formula")
@@ -46,19 +47,17 @@ LOCKED_MARGIN = 1e-6
 
 
 @dataclass(frozen=True)
-class TireParams:
-    """Per-row tire and surface parameters, arrays broadcastable against the slips.
+class TireParams(BatchState):
+    """Per-row tire and surface parameters, arrays broadcastable against the slips: (N,) per
+    tire, or (N, wheels) per wheel of a car; `take(index)` gives rows `index` (a copy).
 
     mu_max: peak friction μmax; lambda_p0: slip ratio of the pure longitudinal peak;
     phi: stiffness ratio φ = C_y/C_x (brush and Magic Formula; the λ-Method model has none).
     """
 
-    mu_max: np.ndarray
-    lambda_p0: np.ndarray
-    phi: np.ndarray
-
-    def take(self, index: np.ndarray) -> "TireParams":
-        return TireParams(self.mu_max[index], self.lambda_p0[index], self.phi[index])
+    mu_max: np.ndarray = batch_field()
+    lambda_p0: np.ndarray = batch_field()
+    phi: np.ndarray = batch_field()
 
     def column(self) -> "TireParams":
         """The parameters as (N, 1) columns, to broadcast against (N, G) grids of slips."""

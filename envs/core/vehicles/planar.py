@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
 from envs.core.tires.combined_slip import TireParams, longitudinal_slope, tire_forces
 from envs.core.tires.curves import slip_ratio_and_slope
 from envs.core.tires.wheel import fade_gain, implicit_wheel_change, lag_factors, lagged_torque, motor_torque_limit
@@ -48,48 +49,33 @@ RESIDUAL_TOLERANCE = 1e-9
 
 
 @dataclass
-class PlanarState:
+class PlanarState(BatchState):
     """Mutable batch state: (N,) body arrays, (N, 4) wheel arrays (FL, FR, RL, RR), the
     previous substep's body-frame accelerations (for the load transfer), and the steering
     actuator's reference, column rate and bristle state (`envs.core.vehicles.steering`)."""
 
-    x: np.ndarray
-    y: np.ndarray
-    heading: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    yaw_rate: np.ndarray
-    steer: np.ndarray
-    wheel_speed: np.ndarray
-    motor_torque: np.ndarray
-    ax: np.ndarray
-    ay: np.ndarray
-    steer_reference: np.ndarray
-    steer_rate: np.ndarray
-    steer_bristle: np.ndarray
+    x: np.ndarray = batch_field()
+    y: np.ndarray = batch_field()
+    heading: np.ndarray = batch_field()
+    vx: np.ndarray = batch_field()
+    vy: np.ndarray = batch_field()
+    yaw_rate: np.ndarray = batch_field()
+    steer: np.ndarray = batch_field()
+    wheel_speed: np.ndarray = batch_field((4,))
+    motor_torque: np.ndarray = batch_field((4,))
+    ax: np.ndarray = batch_field()
+    ay: np.ndarray = batch_field()
+    steer_reference: np.ndarray = batch_field()
+    steer_rate: np.ndarray = batch_field()
+    steer_bristle: np.ndarray = batch_field()
 
     @classmethod
     def rolling(cls, num_envs: int, speed: np.ndarray | float) -> "PlanarState":
         """Driving straight along x at `speed` [m/s] with free-rolling wheels."""
-        z = np.zeros(num_envs)
-        v = np.broadcast_to(np.asarray(speed, dtype=np.float64), (num_envs,)).copy()
-        wheels = np.repeat(v[:, None], 4, axis=1)
-        return cls(
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            v,
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            wheels,
-            np.zeros((num_envs, 4)),
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            z.copy(),
-        )
+        state = cls.zeros(num_envs)
+        state.vx[:] = speed
+        state.wheel_speed[:] = state.vx[:, None]
+        return state
 
 
 @dataclass(frozen=True)
@@ -177,14 +163,14 @@ def smoothed_resistance(vehicle: VehicleParams, vx: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class PlanarRecord:
+class PlanarRecord(BatchState):
     """Means over a step's substeps (N, 4), for sensors, rewards, metrics and plots."""
 
-    fx: np.ndarray  # wheel-frame forces per unit load
-    fy: np.ndarray
-    load: np.ndarray
-    slip: np.ndarray
-    slip_angle: np.ndarray
+    fx: np.ndarray = batch_field((4,))  # wheel-frame forces per unit load
+    fy: np.ndarray = batch_field((4,))
+    load: np.ndarray = batch_field((4,))
+    slip: np.ndarray = batch_field((4,))
+    slip_angle: np.ndarray = batch_field((4,))
 
 
 def planar_step(
