@@ -2,7 +2,7 @@
 
 Every controller decides a damping coefficient c [N s/m] per step and asks the valve for it
 through the inverse valve map (`command_for_damping`); the valve's lag and hysteresis are
-the plant's. They read the observation (decoded by `envs.preview_suspension.decode_observation`)
+the plant's. They read the observation by name in physical units (`env.observation_layout.decode`)
 and the tractor's public data (`env.tractor`: valve map, preview distances, LiDAR period).
 
 - `passive`: c = 1.5e4 N s/m, the passive reference (Table 10's "passive").
@@ -27,7 +27,6 @@ import numpy as np
 from envs.core.control.filters import LeakyIntegrator
 from envs.core.plants.halfcar import command_for_damping
 from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
-from envs.preview_suspension import decode_observation
 
 
 class _DampingController:
@@ -42,6 +41,7 @@ class _DampingController:
         self.tractor = env.tractor
         self.valve = env.tractor.valve
         self.dt = env.dt
+        self.observation = env.observation_layout
         self.time = np.zeros(0)
         self.last_age = np.zeros(0)
         self.parts: list[Any] = []
@@ -59,7 +59,7 @@ class _DampingController:
             part.clear(done)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        signals = decode_observation(obs, self.tractor)
+        signals = self.observation.decode(obs)
         age = signals["scan_age"]
         new_scan = age < self.last_age + 0.5 * self.dt  # a fresh scan's age did not grow by dt
         self.last_age = age

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
+import dataclasses
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
-from envs.batched import TaskEnv, TaskVectorEnv, box
+from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import Validator, check_memory, check_rates, choice, fields, number, number_or_range, resolve_config
 from envs.core import rng
+from envs.core.batch import BatchState, batch_field
 from envs.core.control.filters import LeakyIntegrator
 from envs.core.plants.halfcar import (
     TRACTOR_BOUNDS,
@@ -35,7 +37,7 @@ from envs.core.plants.halfcar import (
 from envs.core.roads.profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
 from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 from envs.core.vehicles.presets import TRACTOR_PROTO
-from envs.task import public_data
+from envs.task import Block, ObservationLayout, StagedTask, public_data
 
 #: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
 #: G_d(n0) calibrated so that the passive tractor at 8 km/h gives Table 10's RMS body
@@ -60,15 +62,15 @@ MAX_BUMPS = 8
 PREVIEW_SPAN_MIN = 0.5
 #: Shortest road stretch per bump [m]: more than the preview window plus a bump's length.
 BUMP_SPACING = 10.0
-#: Observation scales.
+#: Observation scales: body and axle accelerations [m/s²], pitch rate [rad/s], deflection rate
+#: [m/s], speed [m/s] (40 km/h), scan heights [m].
 ACCEL_SCALE, PITCH_RATE_SCALE, DEFLECTION_RATE_SCALE, AXLE_ACCEL_SCALE = 2.0, 0.5, 0.5, 20.0
 SPEED_SCALE, PREVIEW_SCALE = 40.0 / 3.6, 0.1
-N_STATE_OBS = 8
 #: Sensing features (`sensing_features=True`): scales of the roughness index [m], the time
 #: to the next detected bump crest [s] (and its value when none is ahead) and the body
 #: velocity [m/s] from a leaky integral (time constant [s]) of the body accelerometer.
 ROUGHNESS_SCALE, BUMP_TIME_SCALE, BODY_VELOCITY_SCALE, VELOCITY_LEAK_TIME = 0.005, 2.0, 0.2, 2.0
-METRIC_NAMES = (
+METRICS = (
     "rms_body_accel",
     "rms_tire_force_dyn",
     "rms_cg_accel",
@@ -81,14 +83,70 @@ METRIC_NAMES = (
     "passive_rms_tire_force_dyn",
     "max_damper_power",
 )
-#: Keywords that shape the observation: an agent is scored with the values it trained with.
-OBSERVATION_KEYWORDS = ("sensing_features", "preview_points", "preview_window")
 #: Memory of a sub-env's road per grid point [bytes]: the heights, and at reset the phases,
 #: amplitudes, complex spectrum and inverse FFT that draw them (≈ 6 float64 arrays).
 ROAD_BYTES_PER_POINT = 6 * 8
 #: Memory of a sub-env per physics substep of a control step [bytes]: the (2, K) substep
 #: buffers of six signals and the step's road lookup (times, positions, heights, slopes, rates).
 SUBSTEP_BYTES = 11 * 2 * 8
+
+#: The observation. K = `preview_points` scan heights at the distances d (`preview_window`); F = 1
+#: with `sensing_features=True`, else 0 (the four feature blocks are left out); s_max = the
+#: suspension's `travel` (`tractor_params`, 0.055 m); T_lidar = the LiDAR period 1/`lidar_frequency`
+#: (1/15 s). d is neither a width nor a scale: it is declared because `preview_window` moves the
+#: samples, so an agent is scored with the window it trained with, like the other keywords.
+OBSERVATION = ObservationLayout(
+    (
+        Block("body_accel", "body vertical acceleration above the front axle", "m/s²", ACCEL_SCALE, 5.0),
+        Block("pitch_rate", "pitch rate", "rad/s", PITCH_RATE_SCALE, 5.0),
+        Block("deflection", "front suspension deflection (compression +)", "m", "s_max", 2.0),
+        Block("deflection_rate", "deflection rate", "m/s", DEFLECTION_RATE_SCALE, 5.0),
+        Block("axle_accel", "front axle vertical acceleration", "m/s²", AXLE_ACCEL_SCALE, 5.0),
+        Block("speed", "driving speed V (scaled by 40 km/h)", "m/s", SPEED_SCALE, 1.0),
+        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0),
+        Block("scan_age", "age of the latest LiDAR scan", "s", "T_lidar", 1.0),
+        Block(
+            "scan",
+            "latest scan: road heights at d, relative to the road under the front axle",
+            "m",
+            PREVIEW_SCALE,
+            5.0,
+            "K",
+        ),
+        Block(
+            "roughness",
+            "LiDAR roughness index (`RoughnessIndex`, 5 m forgetting; 0 until defined)",
+            "m",
+            ROUGHNESS_SCALE,
+            5.0,
+            "F",
+        ),
+        Block("bump_ahead", "bump flag: a bump crest detected (`BumpDetector`) and still ahead", "–", 1.0, 1.0, "F"),
+        Block(
+            "time_to_bump",
+            "time until that crest reaches the front axle, capped at 2 s (2 s when none)",
+            "s",
+            BUMP_TIME_SCALE,
+            1.0,
+            "F",
+        ),
+        Block(
+            "body_velocity",
+            "body vertical velocity: leaky (2 s) integral of the body accelerometer",
+            "m/s",
+            BODY_VELOCITY_SCALE,
+            5.0,
+            "F",
+        ),
+    ),
+    sizes={
+        "F": ("sensing_features",),
+        "K": ("preview_points",),
+        "d": ("preview_window", "preview_points"),
+        "s_max": ("tractor_params",),
+        "T_lidar": ("lidar_frequency",),
+    },
+)
 
 
 def default_config() -> dict[str, Any]:
@@ -187,7 +245,8 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
         )
     if config["damping_min"] >= config["damping_max"]:
         raise ValueError(
-            f"{name}: damping_min={config['damping_min']} is invalid: expected below damping_max={config['damping_max']}"
+            f"{name}: damping_min={config['damping_min']} is invalid: expected below "
+            f"damping_max={config['damping_max']}"
         )
     substeps = config["simulation_frequency"] // config["policy_frequency"]
     if substeps > 1000:  # the step buffers hold every substep
@@ -261,7 +320,54 @@ class SuspensionTractor:
         self.scan_period = scan_period
 
 
-class PreviewSuspensionTask:
+@dataclass
+class SubstepSignals(BatchState):
+    """The last physics substep's signals of both columns (controlled tractor, passive twin):
+    what the sensors read at the end of a control step."""
+
+    body_accel: np.ndarray = batch_field((2,))
+    axle_accel: np.ndarray = batch_field((2,))
+    compression: np.ndarray = batch_field((2,))
+    compression_rate: np.ndarray = batch_field((2,))
+    front_tire: np.ndarray = batch_field((2,))
+
+    def hold(self, samples: dict[str, np.ndarray]) -> None:
+        """Keep the last substep of each signal's samples (N, 2, K)."""
+        for field in dataclasses.fields(self):
+            getattr(self, field.name)[:] = samples[field.name][..., -1]
+
+
+@dataclass
+class Episode(BatchState):
+    """Per-episode state besides the tractors': the LiDAR scans taken so far, when the detected
+    bump crest reaches the front axle [s] (sensing features), and the metrics' sums and peaks
+    over the substeps (both columns: controlled tractor, passive twin)."""
+
+    scan_index: np.ndarray = batch_field(dtype=np.int64)
+    crest_time: np.ndarray = batch_field(fill=np.nan)
+    accel_sq: np.ndarray = batch_field((2,))
+    cg_accel_sq: np.ndarray = batch_field((2,))
+    tire_sq: np.ndarray = batch_field((2,))
+    deflection_sq: np.ndarray = batch_field((2,))
+    max_deflection: np.ndarray = batch_field((2,))
+    hits: np.ndarray = batch_field((2,))
+    in_stop: np.ndarray = batch_field((2,), fill=False, dtype=bool)
+    max_power: np.ndarray = batch_field(fill=-np.inf)
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """One control period of both columns: the substep samples (N, 2, K) by signal, the front
+    tire's dynamic force [N] and the end-stop contacts per substep, and the valve's damping
+    c (N, K) of the controlled tractor."""
+
+    samples: dict[str, np.ndarray]
+    tire_dyn: np.ndarray
+    contact: np.ndarray
+    damping: np.ndarray
+
+
+class PreviewSuspensionTask(StagedTask):
     """Batched task logic of PreviewSuspension-v0; the single env is a batch of one.
 
     Physics rows are (N, 2): column 0 is the controlled tractor, column 1 its passive twin
@@ -293,44 +399,37 @@ class PreviewSuspensionTask:
         self.bump_start = np.full((n, MAX_BUMPS), -np.inf)
         self.bump_end = np.full((n, MAX_BUMPS), -np.inf)
         self.state = HalfCarState.zeros((n, 2))
-        self.valve_state = ValveState(np.zeros(n), np.zeros(n))
+        self.valve_state = ValveState.zeros(n)
         self.damping = np.full((n, 2), self.tractor_params.passive_damping)
         self.streams = rng.seed_states(np.arange(n))
         self.steps = np.zeros(n, dtype=np.int64)
         self.scan = np.zeros((n, config["preview_points"]))
-        self.scan_index = np.zeros(n, dtype=np.int64)  # scans taken so far in the episode
         self.prev_action = np.zeros((n, 1))
-        self.last = {
-            key: np.zeros((n, 2))
-            for key in ("body_accel", "axle_accel", "compression", "compression_rate", "front_tire")
-        }
+        self.last = SubstepSignals.zeros(n)
+        self.episode = Episode.zeros(n)
         buffered = ("body_accel", "heave_accel", "axle_accel", "compression", "compression_rate", "front_tire")
         # Substep samples (N, 2, K): reduced along the contiguous last axis, so a row's sums
         # are the same in a batch of one and of N (the vector-equals-single contract).
         self.buffers = {key: np.zeros((n, 2, self.n_substeps)) for key in buffered}
         self.wheel_offset = np.array([0.0, -self.tractor_params.wheelbase])
-        self.sums = {
-            key: np.zeros((n, 2))
-            for key in ("accel_sq", "cg_accel_sq", "tire_sq", "deflection_sq", "max_deflection", "hits")
-        }
-        self.in_stop = np.zeros((n, 2), dtype=bool)
-        self.max_power = np.zeros(n)
         self.dt_column = np.full(n, self.dt)
         self.features = config["sensing_features"]
         if self.features:
             self.roughness = RoughnessIndex(self.distances, ROUGHNESS_LENGTH, config["lidar_noise"])
             self.roughness.reset(n)
             self.detector = BumpDetector()
-            self.crest_time = np.full(n, np.nan)
             self.body_velocity = LeakyIntegrator(self.dt, VELOCITY_LEAK_TIME)
             self.body_velocity.reset(n)
-        feature_high = [5.0, 1.0, 1.0, 5.0] if self.features else []
-        self.obs_high = np.concatenate(
-            [[5.0, 5.0, 2.0, 5.0, 5.0, 1.0, 1.0, 1.0], np.full(config["preview_points"], 5.0), feature_high]
-        ).astype(np.float32)
-        self.obs = np.zeros((n, self.obs_high.size), dtype=np.float32)
+        self.observation_layout = OBSERVATION.resolve(
+            F=int(self.features),
+            K=config["preview_points"],
+            d=self.distances,
+            s_max=self.tractor_params.travel,
+            T_lidar=self.scan_period,
+        )
+        self.obs = self.observation_layout.zeros(n)
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
-        self.single_observation_space = box(self.obs_high)
+        self.single_observation_space = self.observation_layout.space()
         self.primary_metric = ("improvement_body_accel_pct", 1.0)
         self.passive_current = float(current_for_damping(np.array(self.tractor_params.passive_damping), self.valve))
         # The twin's damping is what the valve gives at the passive current (equal to
@@ -338,9 +437,6 @@ class PreviewSuspensionTask:
         self.passive_twin_damping = float(damping_from_current(np.array(self.passive_current), self.valve))
 
     # ---------------------------------------------------------------- reset
-    def seed(self, index: np.ndarray, seeds: np.ndarray) -> None:
-        self.streams[index] = rng.seed_states(seeds)
-
     def reset(self, index: np.ndarray) -> None:
         """Draw new episodes (surface, speed, road, bumps) for rows `index`; start at rest."""
         cfg = self.config
@@ -364,19 +460,13 @@ class PreviewSuspensionTask:
         self.valve_state.effective[index] = self.passive_current
         self.damping[index] = self.passive_twin_damping
         self.steps[index] = 0
-        self.scan_index[index] = 0
         self.prev_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
-        for store in (self.last, self.sums):
-            for array in store.values():
-                array[index] = 0.0
-        self.in_stop[index] = False
-        self.max_power[index] = -np.inf
+        self.last.clear(index)
+        self.episode.clear(index)
         if self.features:
             self.roughness.clear(index)
             self.body_velocity.clear(index)
-            self.crest_time[index] = np.nan
-        self._take_scans(index)
-        self._observe(index, integrate=False)
+        self.observe(index, None)
 
     def _draw_bumps(self, index: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Bump centres, heights, lengths (n, MAX_BUMPS): up to `bumps` of them, one per
@@ -396,15 +486,14 @@ class PreviewSuspensionTask:
         length = rng.draw(cfg["bump_length"], u[..., 2])
         return centers, height, length
 
-    # ---------------------------------------------------------------- step
+    # ---------------------------------------------------------------- step stages
     def front_position(self, index: Any = slice(None), time: np.ndarray | None = None) -> np.ndarray:
         """Road position of the front axle [m] at `time` (default: now) for rows `index`."""
         t = self.steps[index] * self.dt if time is None else time
         return self.start + self.speed[index] * t
 
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """Advance all rows by one control period; (obs, reward, terminated, truncated, components)."""
-        action = np.clip(action, -1.0, 1.0)
+    def advance(self, action: np.ndarray) -> StepRecord:
+        """Valve command → damping over the substeps; both tractors over the road under their axles."""
         tractor, k_sub = self.tractor_params, self.n_substeps
         current = current_from_command(action[:, 0], self.valve)
         damping = valve_response(self.valve_state, current, self.valve, self.sub_dt, k_sub)
@@ -431,42 +520,36 @@ class PreviewSuspensionTask:
             halfcar_step(self.state, f, self.sub_dt)
             for key, buffer in buffers.items():
                 buffer[:, :, k] = getattr(f, key)
-        self.steps += 1
         self.prev_action = action
-        parts = self._accumulate(damping)
-        self._take_scans(np.flatnonzero(self._latest_tick() >= self.scan_index))
-        self._observe(slice(None), integrate=True)
-        reward = sum(parts.values())
-        truncated = self.steps >= self.max_steps
-        return self.obs, reward, np.zeros_like(truncated), truncated, parts
+        self.last.hold(buffers)
+        tire_dyn = buffers["front_tire"] - tractor.front_tire_load
+        return StepRecord(buffers, tire_dyn, np.abs(buffers["compression"]) > tractor.travel, damping)
 
-    def _accumulate(self, damping: np.ndarray) -> dict[str, np.ndarray]:
-        """Statistics of the step's substeps (both columns) and the controlled tractor's
-        reward components (means over the substeps)."""
-        cfg, tractor, b = self.config, self.tractor_params, self.buffers
-        static_front = tractor.front_tire_load
-        tire_dyn = b["front_tire"] - static_front
-        s = self.sums
-        s["accel_sq"] += np.sum(b["body_accel"] ** 2, axis=-1)
-        s["cg_accel_sq"] += np.sum(b["heave_accel"] ** 2, axis=-1)
-        s["tire_sq"] += np.sum(tire_dyn**2, axis=-1)
-        s["deflection_sq"] += np.sum(b["compression"] ** 2, axis=-1)
-        np.maximum(s["max_deflection"], np.abs(b["compression"]).max(axis=-1), out=s["max_deflection"])
-        contact = np.abs(b["compression"]) > tractor.travel
-        before = np.concatenate([self.in_stop[..., None], contact[..., :-1]], axis=-1)
-        s["hits"] += (contact & ~before).sum(axis=-1)
-        self.in_stop = contact[..., -1]
-        # Damper power input c·ṡ·(−ṡ): never positive for c ≥ 0 (checked by the tests).
-        power = -damping * b["compression_rate"][:, 0] ** 2
-        self.max_power = np.maximum(self.max_power, power.max(axis=-1))
-        for key in self.last:
-            self.last[key][:] = b[key][..., -1]
+    def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
+        """The controlled tractor's reward terms: means over the step's substeps."""
+        cfg, tractor, b = self.config, self.tractor_params, record.samples
         return {
             "reward_comfort": -cfg["comfort_weight"] * np.mean(b["body_accel"][:, 0] ** 2, axis=-1),
-            "reward_road_holding": -cfg["holding_weight"] * np.mean((tire_dyn[:, 0] / static_front) ** 2, axis=-1),
+            "reward_road_holding": -cfg["holding_weight"]
+            * np.mean((record.tire_dyn[:, 0] / tractor.front_tire_load) ** 2, axis=-1),
             "reward_travel": -cfg["travel_weight"] * np.mean((b["compression"][:, 0] / tractor.travel) ** 2, axis=-1),
-            "reward_endstop": -cfg["endstop_weight"] * np.mean(contact[:, 0], axis=-1),
+            "reward_endstop": -cfg["endstop_weight"] * np.mean(record.contact[:, 0], axis=-1),
         }
+
+    def accumulate(self, record: StepRecord) -> None:
+        """Statistics of the step's substeps, both columns (the metrics' sums and peaks)."""
+        b, e, contact = record.samples, self.episode, record.contact
+        e.accel_sq += np.sum(b["body_accel"] ** 2, axis=-1)
+        e.cg_accel_sq += np.sum(b["heave_accel"] ** 2, axis=-1)
+        e.tire_sq += np.sum(record.tire_dyn**2, axis=-1)
+        e.deflection_sq += np.sum(b["compression"] ** 2, axis=-1)
+        np.maximum(e.max_deflection, np.abs(b["compression"]).max(axis=-1), out=e.max_deflection)
+        before = np.concatenate([e.in_stop[..., None], contact[..., :-1]], axis=-1)
+        e.hits += (contact & ~before).sum(axis=-1)
+        e.in_stop[:] = contact[..., -1]
+        # Damper power input c·ṡ·(−ṡ): never positive for c ≥ 0 (checked by the tests).
+        power = -record.damping * b["compression_rate"][:, 0] ** 2
+        np.maximum(e.max_power, power.max(axis=-1), out=e.max_power)
 
     def _latest_tick(self, index: Any = slice(None)) -> np.ndarray:
         """Index of the latest LiDAR tick (k/lidar_frequency) at or before now."""
@@ -484,54 +567,57 @@ class PreviewSuspensionTask:
             self.streams[index], z = rng.normal(self.streams[index], self.scan.shape[1])
             scan = scan + self.config["lidar_noise"] * z
         self.scan[index] = scan
-        previous = self.scan_index[index] - 1
-        self.scan_index[index] = tick + 1
+        scan_index = self.episode.scan_index
+        previous = scan_index[index] - 1
+        scan_index[index] = tick + 1
         if self.features:
             self._sense_scans(index, tick, previous)
 
-    def _observe(self, index: Any, integrate: bool) -> None:
-        """Sensors → scaled observation for rows `index` (state of the controlled tractor);
-        `integrate`: a control step has passed (the features' integrator advances)."""
+    def observe(self, index: Any, record: StepRecord | None) -> None:
+        """Sensors → observation rows `index` (the controlled tractor): the LiDAR scans due by now
+        (at reset, record None: the first), then the sensors; after a step the features'
+        integrator advances."""
+        rows = np.arange(self.num_envs)[index]
+        self._take_scans(rows[self._latest_tick(rows) >= self.episode.scan_index[rows]])
         last = self.last
-        accel = last["body_accel"][index, 0]
+        accel = last.body_accel[index, 0]
         if self.config["accel_noise_std"] > 0:
-            rows = np.arange(self.num_envs)[index]
             self.streams[rows], z = rng.normal(self.streams[rows], 2)
             accel = accel + self.config["accel_noise_std"] * z[:, 0]
-            axle_accel = last["axle_accel"][index, 0] + self.config["accel_noise_std"] * z[:, 1]
+            axle_accel = last.axle_accel[index, 0] + self.config["accel_noise_std"] * z[:, 1]
         else:
-            axle_accel = last["axle_accel"][index, 0]
-        scan_time = (self.scan_index[index] - 1) * self.scan_period
-        obs = self.obs
-        if self.features:
-            self._observe_features(index, accel, integrate)
-        obs[index, 0] = accel / ACCEL_SCALE
-        obs[index, 1] = self.state.pitch_rate[index, 0] / PITCH_RATE_SCALE
-        obs[index, 2] = last["compression"][index, 0] / self.tractor_params.travel
-        obs[index, 3] = last["compression_rate"][index, 0] / DEFLECTION_RATE_SCALE
-        obs[index, 4] = axle_accel / AXLE_ACCEL_SCALE
-        obs[index, 5] = self.speed[index] / SPEED_SCALE
-        obs[index, 6] = self.prev_action[index, 0]
-        obs[index, 7] = (self.steps[index] * self.dt - scan_time) / self.scan_period
-        obs[index, N_STATE_OBS : N_STATE_OBS + self.scan.shape[1]] = self.scan[index] / PREVIEW_SCALE
-        np.minimum(obs, self.obs_high, out=obs)
-        np.maximum(obs, -self.obs_high, out=obs)
+            axle_accel = last.axle_accel[index, 0]
+        scan_time = (self.episode.scan_index[index] - 1) * self.scan_period
+        features = self._features(index, accel, integrate=record is not None) if self.features else {}
+        self.observation_layout.write(
+            self.obs,
+            index,
+            body_accel=accel,
+            pitch_rate=self.state.pitch_rate[index, 0],
+            deflection=last.compression[index, 0],
+            deflection_rate=last.compression_rate[index, 0],
+            axle_accel=axle_accel,
+            speed=self.speed[index],
+            previous_action=self.prev_action[index, 0],
+            scan_age=self.steps[index] * self.dt - scan_time,
+            scan=self.scan[index],
+            **features,
+        )
 
-    def _observe_features(self, index: Any, accel: np.ndarray, integrate: bool) -> None:
+    def _features(self, index: Any, accel: np.ndarray, integrate: bool) -> dict[str, np.ndarray]:
         """The optional sensing features (`sensing_features=True`): roughness index, bump
         flag and time to the detected crest, and the body velocity from the accelerometer."""
         now = self.steps[index] * self.dt
         rows = np.arange(self.num_envs)[index]
         velocity = self.body_velocity.update(accel, rows) if integrate else self.body_velocity.value[rows]
-        to_crest = self.crest_time[index] - now
+        to_crest = self.episode.crest_time[index] - now
         ahead = to_crest > 0  # NaN (no bump seen) compares False
-        first = N_STATE_OBS + self.scan.shape[1]
-        self.obs[index, first] = np.nan_to_num(self.roughness.index[index], nan=0.0) / ROUGHNESS_SCALE
-        self.obs[index, first + 1] = ahead
-        self.obs[index, first + 2] = (
-            np.where(ahead, np.minimum(to_crest, BUMP_TIME_SCALE), BUMP_TIME_SCALE) / BUMP_TIME_SCALE
-        )
-        self.obs[index, first + 3] = velocity / BODY_VELOCITY_SCALE
+        return {
+            "roughness": np.nan_to_num(self.roughness.index[index], nan=0.0),
+            "bump_ahead": ahead,
+            "time_to_bump": np.where(ahead, np.minimum(to_crest, BUMP_TIME_SCALE), BUMP_TIME_SCALE),
+            "body_velocity": velocity,
+        }
 
     def _sense_scans(self, index: np.ndarray, ticks: np.ndarray, previous: np.ndarray) -> None:
         """Roughness index and bump detection on the new scans of rows `index` (features)."""
@@ -539,31 +625,31 @@ class PreviewSuspensionTask:
         self.roughness.update(index, self.scan[index], travel)
         seen, crest = self.detector.detect(self.distances, self.scan[index])
         crest_time = ticks * self.scan_period + crest / self.speed[index]
-        self.crest_time[index] = np.where(seen, crest_time, self.crest_time[index])
+        self.episode.crest_time[index] = np.where(seen, crest_time, self.episode.crest_time[index])
 
     def step_info(self) -> dict[str, np.ndarray]:
-        """Per-step info: the control period and the scan's age in seconds."""
+        """Per-step info: the control period."""
         return {"dt": self.dt_column.copy()}
 
     # ---------------------------------------------------------------- metrics
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
         """Reward-independent metrics (SI units) of rows `index`; column 1 is the passive twin."""
         count = np.maximum(self.steps[index], 1)[:, None] * self.n_substeps
-        s = self.sums
-        accel = np.sqrt(s["accel_sq"][index] / count)
-        tire = np.sqrt(s["tire_sq"][index] / count)
+        e = self.episode.take(index)
+        accel = np.sqrt(e.accel_sq / count)
+        tire = np.sqrt(e.tire_sq / count)
         return {
             "rms_body_accel": accel[:, 0],
             "rms_tire_force_dyn": tire[:, 0],
-            "rms_cg_accel": np.sqrt(s["cg_accel_sq"][index, 0] / count[:, 0]),
-            "rms_axle_disp": np.sqrt(s["deflection_sq"][index, 0] / count[:, 0]),
-            "max_deflection": s["max_deflection"][index, 0],
-            "endstop_hits": s["hits"][index, 0],
+            "rms_cg_accel": np.sqrt(e.cg_accel_sq[:, 0] / count[:, 0]),
+            "rms_axle_disp": np.sqrt(e.deflection_sq[:, 0] / count[:, 0]),
+            "max_deflection": e.max_deflection[:, 0],
+            "endstop_hits": e.hits[:, 0],
             "improvement_body_accel_pct": 100.0 * (1.0 - accel[:, 0] / accel[:, 1]),
             "improvement_tire_force_pct": 100.0 * (1.0 - tire[:, 0] / tire[:, 1]),
             "passive_rms_body_accel": accel[:, 1],
             "passive_rms_tire_force_dyn": tire[:, 1],
-            "max_damper_power": self.max_power[index],
+            "max_damper_power": e.max_power,
         }
 
     def trace_signals(self) -> dict[str, np.ndarray]:
@@ -573,33 +659,17 @@ class PreviewSuspensionTask:
         return {
             "time": self.steps * self.dt,
             "road_height": z[:, 0],
-            "body_accel": self.last["body_accel"][:, 0].copy(),
-            "passive_body_accel": self.last["body_accel"][:, 1].copy(),
-            "deflection": self.last["compression"][:, 0].copy(),
+            "body_accel": self.last.body_accel[:, 0].copy(),
+            "passive_body_accel": self.last.body_accel[:, 1].copy(),
+            "deflection": self.last.compression[:, 0].copy(),
             "damping": self.damping[:, 0].copy(),
-            "tire_force_dyn": self.last["front_tire"][:, 0] - self.tractor_params.front_tire_load,
+            "tire_force_dyn": self.last.front_tire[:, 0] - self.tractor_params.front_tire_load,
         }
 
     def render_frame(self, i: int) -> np.ndarray:
         from envs.render.preview_suspension import render_frame
 
         return render_frame(self, i)
-
-
-def decode_observation(obs: np.ndarray, tractor: SuspensionTractor) -> dict[str, np.ndarray]:
-    """Physical signals (SI units) of an observation batch (N, obs_dim): what a controller reads."""
-    obs = np.asarray(obs, dtype=np.float64)
-    return {
-        "body_accel": obs[:, 0] * ACCEL_SCALE,
-        "pitch_rate": obs[:, 1] * PITCH_RATE_SCALE,
-        "deflection": obs[:, 2] * tractor.params.travel,
-        "deflection_rate": obs[:, 3] * DEFLECTION_RATE_SCALE,
-        "axle_accel": obs[:, 4] * AXLE_ACCEL_SCALE,
-        "speed": obs[:, 5] * SPEED_SCALE,
-        "previous_action": obs[:, 6],
-        "scan_age": obs[:, 7] * tractor.scan_period,
-        "scan": obs[:, N_STATE_OBS : N_STATE_OBS + tractor.preview_distances.size] * PREVIEW_SCALE,
-    }
 
 
 #: What `env.tractor` is (what a controller's engineer knows).
@@ -642,31 +712,36 @@ class PreviewSuspensionEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (8 + preview_points [+ 4],), float32)`, clipped to the bounds:
+    `Box(-high, high, (8 + K + 4F,), float32)`, clipped to the bounds below. K = `preview_points`
+    (32) scan heights at the distances d = linspace(*`preview_window`, K) (0.5 … 5 m); F = 1 with
+    `sensing_features=True`, else 0 (the last four blocks are left out); s_max = the suspension's
+    `travel` (0.055 m); T_lidar = the LiDAR period 1/`lidar_frequency` (1/15 s). The blocks in vector
+    order (an entry is the physical value divided by its scaling; `env.observation_layout.decode(obs)`
+    gives the values back by name):
 
-    | Index | Observation | Unit | Scaling | Bound |
-    |---|---|---|---|---|
-    | 0 | body vertical acceleration above the front axle | m/s² | / 2 | ±5 |
-    | 1 | pitch rate | rad/s | / 0.5 | ±5 |
-    | 2 | front suspension deflection (compression +) | m | / 0.055 | ±2 |
-    | 3 | deflection rate | m/s | / 0.5 | ±5 |
-    | 4 | front axle vertical acceleration | m/s² | / 20 | ±5 |
-    | 5 | driving speed V | m/s | / 11.1 (40 km/h) | ±1 |
-    | 6 | previous (clipped) action | – | 1 | ±1 |
-    | 7 | age of the latest LiDAR scan | s | / scan period (1/15 s) | ±1 |
-    | 8… | latest scan: road heights at `preview_points` distances over `preview_window` ahead of the front axle, relative to the road under it, with noise | m | / 0.1 | ±5 |
-    | +0 | with `sensing_features=True`: roughness index of the scans (`envs.core.roads.sensing.RoughnessIndex`, 5 m forgetting length) | m | / 0.005 | 0…5 |
-    | +1 | bump flag: a bump crest detected (`BumpDetector`) and still ahead | – | 0 or 1 | 0…1 |
-    | +2 | time until that crest reaches the front axle, t = d/V (1 when none) | s | / 2, capped at 1 | 0…1 |
-    | +3 | body vertical velocity above the front axle: leaky (2 s) integral of the accelerometer | m/s | / 0.2 | ±5 |
+    | Observation | Name | Width | Unit | Scaling | Bound |
+    |---|---|---|---|---|---|
+    | body vertical acceleration above the front axle | `body_accel` | 1 | m/s² | / 2 | ±5 |
+    | pitch rate | `pitch_rate` | 1 | rad/s | / 0.5 | ±5 |
+    | front suspension deflection (compression +) | `deflection` | 1 | m | / s_max | ±2 |
+    | deflection rate | `deflection_rate` | 1 | m/s | / 0.5 | ±5 |
+    | front axle vertical acceleration | `axle_accel` | 1 | m/s² | / 20 | ±5 |
+    | driving speed V (scaled by 40 km/h) | `speed` | 1 | m/s | / 11.1111 | ±1 |
+    | previous (clipped) action | `previous_action` | 1 | – | 1 | ±1 |
+    | age of the latest LiDAR scan | `scan_age` | 1 | s | / T_lidar | ±1 |
+    | latest scan: road heights at d, relative to the road under the front axle | `scan` | K | m | / 0.1 | ±5 |
+    | LiDAR roughness index (`RoughnessIndex`, 5 m forgetting; 0 until defined) | `roughness` | F | m | / 0.005 | ±5 |
+    | bump flag: a bump crest detected (`BumpDetector`) and still ahead | `bump_ahead` | F | – | 1 | ±1 |
+    | time until that crest reaches the front axle, capped at 2 s (2 s when none) | `time_to_bump` | F | s | / 2 | ±1 |
+    | body vertical velocity: leaky (2 s) integral of the body accelerometer | `body_velocity` | F | m/s | / 0.2 | ±5 |
 
     Accelerations, deflection and its rate are the last physics substep's (computed at its
     start, 1 ms before the step ends); the pitch rate is the end state's. The scan is refreshed at
-    `lidar_frequency` (15 Hz) and held in between. `envs.preview_suspension.decode_observation`
-    returns the physical signals. The roughness index and the bump detector
-    (`envs.core.roads.sensing`) are computed by the baselines from the same scans; the
-    optional sensing features give an agent the same processed signals (rows "+k" above,
-    appended after the scan; the baselines do not read them).
+    `lidar_frequency` (15 Hz) and held in between; its heights are relative to the road under the
+    front axle at the scan's instant, with `lidar_noise`. The roughness index (`RoughnessIndex`)
+    and the bump detector (`BumpDetector`, both `envs.core.roads.sensing`) are computed by the
+    baselines from the same scans; the optional sensing features give an agent the same processed
+    signals (the blocks of width F, appended after the scan; the baselines do not read them).
 
     ## Rewards
 

@@ -11,11 +11,10 @@ from agents.evaluation import rollout
 from baselines.suspension import Passive
 from envs.core.plants.halfcar import command_for_damping
 from envs.preview_suspension import (
-    METRIC_NAMES,
+    METRICS,
     SURFACE_NAMES,
     PreviewSuspensionEnv,
     PreviewSuspensionVectorEnv,
-    decode_observation,
 )
 
 ENV_ID = "chassis/PreviewSuspension-v0"
@@ -59,7 +58,7 @@ def test_passive_controller_equals_its_passive_twin_exactly():
     m = passive_metrics(episodes=4, surface="random", scenario="field")
     np.testing.assert_array_equal(m["rms_body_accel"], m["passive_rms_body_accel"])
     np.testing.assert_array_equal(m["improvement_body_accel_pct"], 0.0)
-    assert set(METRIC_NAMES) <= set(m)
+    assert set(METRICS) <= set(m)
 
 
 def test_rear_wheel_follows_the_front_track_a_wheelbase_later():
@@ -82,8 +81,8 @@ def test_observation_decodes_to_the_physical_signals():
     for _ in range(37):
         obs, *_ = env.step(np.array([0.3]))
     task = env.unwrapped.task
-    signals = decode_observation(obs[None, :], task.tractor)
-    assert signals["deflection"][0] == pytest.approx(task.last["compression"][0, 0], rel=1e-6, abs=1e-9)
+    signals = env.unwrapped.observation_layout.decode(obs[None, :])
+    assert signals["deflection"][0] == pytest.approx(task.last.compression[0, 0], rel=1e-6, abs=1e-9)
     assert signals["speed"][0] == pytest.approx(task.speed[0], rel=1e-6)
     assert signals["previous_action"][0] == pytest.approx(0.3)
     assert 0.0 <= signals["scan_age"][0] < task.scan_period
@@ -101,18 +100,12 @@ def test_sensing_features_announce_each_bump_and_integrate_the_accelerometer():
     counts down to the crest's passage under the front axle; the velocity feature is the
     leaky integral of the observed accelerometer (what the skyhook baseline computes)."""
     from envs.core.control.filters import LeakyIntegrator
-    from envs.preview_suspension import (
-        ACCEL_SCALE,
-        BODY_VELOCITY_SCALE,
-        BUMP_TIME_SCALE,
-        N_STATE_OBS,
-        VELOCITY_LEAK_TIME,
-    )
+    from envs.preview_suspension import VELOCITY_LEAK_TIME
 
     env = PreviewSuspensionEnv(scenario="bumps", speed_kmh=10.0, duration=20.0, sensing_features=True)
     obs, _ = env.reset(seed=4)
     task = env.unwrapped.task
-    first = N_STATE_OBS + task.scan.shape[1]
+    decode = env.unwrapped.observation_layout.decode
     crests = 0.5 * (task.bump_start[0] + task.bump_end[0])
     crests = crests[np.isfinite(crests)]
     integrator = LeakyIntegrator(task.dt, VELOCITY_LEAK_TIME)
@@ -120,11 +113,12 @@ def test_sensing_features_announce_each_bump_and_integrate_the_accelerometer():
     flagged_before = np.zeros(crests.size, dtype=bool)
     for _ in range(task.max_steps - 1):
         obs, *_ = env.step(np.array([0.0]))
-        velocity = integrator.update(np.array([obs[0] * ACCEL_SCALE]))[0]
-        assert obs[first + 3] * BODY_VELOCITY_SCALE == pytest.approx(velocity, rel=1e-5, abs=1e-6)
+        signals = {name: value[0] for name, value in decode(obs[None, :]).items()}
+        velocity = integrator.update(np.array([signals["body_accel"]]))[0]
+        assert signals["body_velocity"] == pytest.approx(velocity, rel=1e-5, abs=1e-6)
         x = task.front_position()[0]
-        if obs[first + 1] == 1.0:
-            arrival = x + task.speed[0] * obs[first + 2] * BUMP_TIME_SCALE
+        if signals["bump_ahead"] == 1.0:
+            arrival = x + task.speed[0] * signals["time_to_bump"]
             nearest = np.argmin(np.abs(crests - arrival))
             assert abs(crests[nearest] - arrival) < 0.3  # the countdown points at a real crest
             flagged_before[nearest] |= crests[nearest] > x

@@ -4,8 +4,8 @@ Drives the `bumps` scenario (pave with 3 speed bumps) with the passive damper an
 every LiDAR scan with `BumpDetector`: a scan is a true bump scan when a bump's crest lies
 inside the preview window, between its second and its second-to-last sample (a crest on the
 outermost samples cannot be told from a bump still entering or already leaving, so the
-detector does not locate it there; those scans count as bump-free). Accuracy = correctly classified scans / all scans; a bump is
-missed when no scan saw it before the front axle reached it.
+detector does not locate it there; those scans count as bump-free). Accuracy = correctly
+classified scans / all scans; a bump is missed when no scan saw it before the front axle reached it.
 
     python -m tools.bump_detection                 # Table 8 speeds (3, 5, 10 km/h)
     python -m tools.bump_detection --speeds 3 15 40 --episodes 32
@@ -48,12 +48,12 @@ def detection_run(
     near, far = task.distances[1], task.distances[-2]
     correct = total = 0
     seen_before = np.zeros(centers.shape, dtype=bool)
-    last_scan = task.scan_index.copy()
+    last_scan = task.episode.scan_index.copy()
     for _ in range(task.max_steps - 1):
-        new = task.scan_index != last_scan
+        new = task.episode.scan_index != last_scan
         if new.any() or total == 0:
             rows = np.flatnonzero(new) if total else np.arange(episodes)
-            x_scan = task.front_position(rows, (task.scan_index[rows] - 1) * task.scan_period)
+            x_scan = task.front_position(rows, (task.episode.scan_index[rows] - 1) * task.scan_period)
             ahead = centers[rows] - x_scan[:, None]
             truth = ((ahead >= near) & (ahead <= far)).any(axis=1)
             found, crest = detector.detect(task.distances, task.scan[rows])
@@ -61,7 +61,7 @@ def detection_run(
             total += rows.size
             hit = found[:, None] & (np.abs(ahead - crest[:, None]) < 0.5) & (ahead > 0)
             seen_before[rows] |= hit
-        last_scan = task.scan_index.copy()
+        last_scan = task.episode.scan_index.copy()
         env.step(command)
     passed = np.isfinite(centers) & (centers < task.front_position()[:, None])
     return {

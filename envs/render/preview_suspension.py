@@ -59,13 +59,13 @@ def render_frame(task: Any, i: int) -> np.ndarray:
     ax_side.set_xlabel(f"road position [m]   (heights ×{EXAGGERATION:g})")
     ax_side.legend(fontsize=7, loc="upper left")
     t = task.steps[i] * task.dt
-    deflection = 1e3 * float(task.last["compression"][i, 0])
+    deflection = 1e3 * float(task.last.compression[i, 0])
     ax_side.set_title(f"t = {t:.2f} s   V = {3.6 * task.speed[i]:.1f} km/h   deflection {deflection:+.1f} mm")
     valve = task.valve
     ax_valve.barh([1], [task.damping[i, 0]], color="tab:orange", height=0.6)
     ax_valve.axvline(tractor.passive_damping, color="0.3", ls="--", lw=1)
     ax_valve.set_xlim(0, 1.05 * valve.damping_max)
-    accel = task.last["body_accel"][i]
+    accel = task.last.body_accel[i]
     ax_valve.barh([0], [abs(accel[0]) * valve.damping_max / 3.0], color="tab:blue", height=0.6)
     ax_valve.barh([-1], [abs(accel[1]) * valve.damping_max / 3.0], color="0.6", height=0.6)
     ax_valve.set_yticks(

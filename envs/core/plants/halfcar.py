@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field
 from envs.core.constants import BAR, GRAVITY
 
 
@@ -171,11 +172,11 @@ class HalfCarState:
 
 
 @dataclass
-class ValveState:
-    """Lagged current [A] and the play operator's output current [A] (what sets c)."""
+class ValveState(BatchState):
+    """Lagged current [A] and the play operator's output current [A] (what sets c), per row."""
 
-    lagged: np.ndarray
-    effective: np.ndarray
+    lagged: np.ndarray = batch_field()
+    effective: np.ndarray = batch_field()
 
 
 @dataclass(frozen=True)
