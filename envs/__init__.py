@@ -31,13 +31,13 @@ def _module(env_id: str) -> Any:
 
 
 def observation_keywords(env_id: str) -> tuple[str, ...]:
-    """Keywords of `env_id` that shape its observation or action space (an env module's
-    OBSERVATION_KEYWORDS): an agent is scored on an env built with the values it was trained with."""
+    """Keywords of `env_id` that shape its observation (the module's `OBSERVATION` layout) or its action
+    space (`ACTION_KEYWORDS`): an agent is scored on an env built with the values it was trained with."""
     if env_id not in ENVIRONMENTS:
         return ()
     module = _module(env_id)
-    layout = getattr(module, "OBSERVATION", None)
-    return layout.keywords if layout is not None else tuple(getattr(module, "OBSERVATION_KEYWORDS", ()))
+    keys = (*module.OBSERVATION.keywords, *getattr(module, "ACTION_KEYWORDS", ()))
+    return tuple(dict.fromkeys(keys))
 
 
 def observation_overrides(env_id: str, trained_kwargs: dict[str, Any]) -> dict[str, Any]:

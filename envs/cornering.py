@@ -437,12 +437,6 @@ class CorneringTask(StagedTask):
         self.speed[index] = np.hypot(st.vx[index], st.vy[index])
 
     # ---------------------------------------------------------------- step stages
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """The staged step (`StagedTask.step`); a row that terminates on its last step is not also
-        truncated (its section ended by itself)."""
-        obs, reward, terminated, truncated, reward_terms = super().step(action)
-        return obs, reward, terminated, truncated & ~terminated, reward_terms
-
     def advance(self, action: np.ndarray) -> StepRecord:
         """Wheel torques and steering → physics substeps; the new lane coordinates."""
         # Each wheel's μmax from the segment under it (wheel arc length ≈ s + x_i), per step.

@@ -482,11 +482,6 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         self.observe(index, None)
 
     # ---------------------------------------------------------------- step stages
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """The staged step; a row that terminates on its last allowed step is not also truncated."""
-        obs, reward, terminated, truncated, reward_terms = super().step(action)
-        return obs, reward, terminated, truncated & ~terminated, reward_terms
-
     def advance(self, action: np.ndarray) -> PeriodRecord:
         """Motor commands → physics substeps; where the CG crossed the finish line or stopped."""
         command = action * self.arrays.torque_max

@@ -7,7 +7,7 @@ of Gymnasium's functional env and highway-env's hooks,
 
     advance(action) -> record          physics over one control period (actuators, substeps)
     reward_terms(action, record)       {"reward_<term>": (N,)}; the reward is their sum
-    terminated(record)                 (N,) bool
+    terminated(record)                 (N,) bool; truncation is steps >= max_steps where not terminated
     observe(index, record)             write rows `index` of `obs` (record None at reset)
     accumulate(record)                 episode metrics' running sums and peaks
 
@@ -78,7 +78,7 @@ class StagedTask:
         self.steps += 1
         reward_terms = self.reward_terms(action, record)
         terminated = self.terminated(record)
-        truncated = self.steps >= self.max_steps
+        truncated = (self.steps >= self.max_steps) & ~terminated  # an episode that ended by itself is not cut
         self.observe(slice(None), record)
         self.accumulate(record)
         return self.obs, sum(reward_terms.values()), terminated, truncated, reward_terms
@@ -256,3 +256,48 @@ class ObservationLayout:
 def public_data(name: str, doc: str) -> property:
     """A read-only env attribute forwarding the task's public (non-privileged) data `name`."""
     return property(lambda env: getattr(env.task, name), doc=doc)
+
+
+#: Smallest span of a log score [decades]: a reference already at the floor would divide by zero.
+LOG_SPAN_MIN = 0.1
+
+
+@dataclass(frozen=True)
+class Score:
+    """An env's normalized score: its primary metric mapped per episode to 0 at a named reference
+    controller and 1 at the physical limit, so that campaigns can aggregate across envs.
+
+    `kind="linear"`: (m − m_ref) / max(m_lim − m_ref, floor) (for a lower-is-better metric the
+    signs flip), where m_ref is `reference`'s metric on the same episode (or `reference_value`
+    when `reference` is None: the metric is already relative, e.g. an improvement over a passive
+    twin) and m_lim is the episode metric named `limit` (the oracle's) or the number `limit`.
+    `floor` (in the metric's unit) keeps the span finite where the reference is at the limit.
+    `kind="log"` (a lower-is-better error with no finite limit): log10(m_ref / m) / log10(m_ref /
+    floor): 1 when the error reaches `floor`, the stated resolution of the task.
+    """
+
+    metric: str
+    reference: str | None
+    limit: str | float
+    kind: str = "linear"
+    floor: float = 0.0
+    higher_is_better: bool = True
+    reference_value: float = 0.0
+    why: str = ""
+
+    def __call__(self, metrics: Arrays, reference: Arrays | None = None) -> np.ndarray:
+        """Per-episode scores from the episode metrics of a controller and of the reference."""
+        value = np.asarray(metrics[self.metric], dtype=np.float64)
+        if self.reference is None:
+            ref = np.full_like(value, self.reference_value)
+        else:
+            if reference is None:
+                raise ValueError(f"the score of {self.metric} needs the reference controller {self.reference!r}")
+            ref = np.asarray(reference[self.metric], dtype=np.float64)
+        if self.kind == "log":
+            tiny = np.finfo(np.float64).tiny
+            span = np.maximum(np.log10(np.maximum(ref, tiny) / self.floor), LOG_SPAN_MIN)
+            return np.log10(np.maximum(ref, tiny) / np.maximum(value, tiny)) / span
+        limit = np.asarray(metrics[self.limit] if isinstance(self.limit, str) else self.limit, dtype=np.float64)
+        sign = 1.0 if self.higher_is_better else -1.0
+        return sign * (value - ref) / np.maximum(sign * (limit - ref), self.floor)

@@ -47,10 +47,7 @@ METRICS = (
 )
 
 #: The observation (never μmax, λp0 or φ). α_max = `slip_angle_max` and α̇_max = `steer_rate_max` scale the
-#: slip angle and its rate. U, the action's width (2 in the `direction` task: torque and steering rate; 1 in
-#: `slip_angle`: torque), is set by `task` and is no block's width (the previous action stays 2 wide): it is
-#: declared so that `task` counts among the keywords that shape the spaces. An agent is scored on an env
-#: built with the values it was trained with.
+#: slip angle and its rate. An agent is scored on an env built with the values it was trained with.
 OBSERVATION = ObservationLayout(
     (
         Block("speed", "ground speed V (measured)", "m/s", SPEED_SCALE, 5.0),
@@ -64,8 +61,11 @@ OBSERVATION = ObservationLayout(
         ),
         Block("previous_action", "previous (clipped) action; the second entry is 0 in `slip_angle`", "–", 1.0, 1.0, 2),
     ),
-    sizes={"U": ("task",), "α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",)},
+    sizes={"α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",)},
 )
+#: The keyword that sets the action's width (2 in the `direction` task: torque and steering rate; 1 in
+#: `slip_angle`: torque) but no observation block's (the previous action stays 2 wide).
+ACTION_KEYWORDS = ("task",)
 
 
 def default_config() -> dict[str, Any]:
@@ -253,7 +253,7 @@ class TireWorkloadTask(StagedTask):
         self.episode = Episode.zeros(num_envs)
         self.oracle = Oracle.zeros(num_envs)
         scales = {"α_max": self.rig.slip_angle_max, "α̇_max": self.rig.steer_rate_max}
-        self.observation_layout = OBSERVATION.resolve(U=self.n_actions, **scales)
+        self.observation_layout = OBSERVATION.resolve(**scales)
         self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_actions,), np.float32)
         self.single_observation_space = self.observation_layout.space()
