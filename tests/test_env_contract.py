@@ -7,6 +7,7 @@ reset options refused or supported (reset_mask), never ignored. Env-specific beh
 beside each env."""
 
 import importlib
+import inspect
 
 import gymnasium as gym
 import numpy as np
@@ -351,3 +352,36 @@ def test_the_declared_keywords_determine_the_spaces(env_id):
             ):
                 undeclared.add(key)
     assert not undeclared, f"{env_id}: keywords that shape the spaces through undeclared values: {undeclared}"
+
+
+def _module(env_id: str):
+    return importlib.import_module(envs.ENVIRONMENTS[env_id][0].split(":")[0])
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_the_docstring_shows_the_observation_layout(env_id):
+    """The observation table a user reads is the layout the env builds its observation from."""
+    table = _module(env_id).OBSERVATION.table()
+    assert table in inspect.cleandoc(_single_class(env_id).__doc__), (
+        f"{env_id}: the docstring's observation table is not OBSERVATION.table():\n{table}"
+    )
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_the_layout_builds_the_space_and_decodes_what_the_env_observed(env_id):
+    """The space's bounds are the layout's; every observation decodes to finite values by name,
+    and re-encoding the decoded values gives the observation back."""
+    vec = _vector(env_id)
+    layout = vec.observation_layout
+    assert vec.single_observation_space == layout.space()
+    assert {b.name for b in layout.blocks} <= set(_module(env_id).OBSERVATION.table().replace("`", " ").split())
+    obs, _ = vec.reset(seed=5)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        obs, *_ = vec.step(rng.uniform(-1.0, 1.0, vec.action_space.shape))
+    decoded = layout.decode(obs)
+    assert list(decoded) == [b.name for b in layout.blocks]
+    assert all(np.all(np.isfinite(value)) for value in decoded.values())
+    again = layout.zeros(N)
+    layout.write(again, slice(None), **decoded)
+    np.testing.assert_allclose(again, obs, rtol=1e-5, atol=1e-6)
