@@ -41,7 +41,7 @@ from envs.core.vehicles.planar import (
 )
 from envs.core.vehicles.presets import VehicleParams
 from envs.core.vehicles.steering import SERVOS, SteeringColumn, SteeringParams
-from envs.task import Block, ObservationLayout, StagedTask, public_data
+from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 
 #: Observation scales: speeds [m/s], lateral velocity [m/s], yaw rate [rad/s], heading error
 #: [rad], curvature [1/m] (stored × 10 m), slip angle [rad].
@@ -182,7 +182,27 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "default": {},
     "traction": {**CORNER, "direction": "traction"},
     "braking": {**CORNER, "direction": "braking"},
+    # Held-out test distribution (train on `default`): wider arcs (R 20–30 m against 12–20: less
+    # steering and curvature, a longer arc), lower friction (μmax 0.25–0.35 against 0.35–0.5)
+    # and faster entries (5–6.5 m/s against 4–6), so that the entry's lateral demand V²/R,
+    # 0.24–0.86 of μmax g, spans what the default's does (0.16–0.87) from other corners. Car,
+    # tires, steering and preview as in `default` (they set the spaces).
+    "test": {"radius": (20.0, 30.0), "mu_max": (0.25, 0.35), "entry_speed": (5.0, 6.5)},
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): limit_ratio itself, 0 = a section not completed on the
+#: path, 1 = the friction-circle limit on the centre line. Not relative to `conventional`: that baseline already
+#: comes within 0.01 of the limit on most default corners, so a score relative to it would divide by the floor.
+SCORE = Score(
+    "limit_ratio",
+    None,
+    1.0,
+    floor=0.02,
+    reference_value=0.0,
+    why="limit_ratio is already the share of the point-mass friction-circle limit a section reaches (0 off the path "
+    "or unfinished); the fixed-slip `conventional` baseline sits within 0.01 of that limit on most default corners, "
+    "so a score with it as 0 would be that gap over the floor, its differences magnified 50-fold.",
+)
 
 VALIDATORS: dict[str, Validator] = {
     "scenario": choice(tuple(SCENARIOS)),
@@ -738,11 +758,25 @@ class CorneringEnv(TaskEnv):
     (radius 15 → 16.6 m) lets a point mass reach 1.37 instead of 1.02 m/s²: a controller
     that uses the whole band can score up to about 1.34.
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards): per episode the limit_ratio itself, 0 for a
+    section not completed on the path (the metric's own zero, as a failed maneuver in
+    MinimumTime-v0), 1 the friction-circle limit on the centre line; a controller that uses the
+    0.2 m path band can pass 1 (up to about 1.34, above). It is not made relative to the
+    `conventional` baseline (0 there, 1 at the limit), as the other envs' scores are to theirs:
+    the fixed-slip car comes within 0.01 of the limit on most `default` corners (median gap
+    0.009 on seeds 1000–1031; it leaves the path on 1 of them), the size of the model's 1 % integration
+    accuracy, so on most episodes that score would be the gap over its floor, differences of
+    0.01 turned into ±0.5 and an off-path section into −50. Compare with the baselines through
+    the leaderboard's probability of improvement. Score `scenario="test"` (held out) for
+    generalisation, `default` with seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"` (randomised), `"traction"`, `"braking"` (R 15 m, μmax 0.35, V_e 6 m/s, left turn) | the listed values |
+    | `scenario` | `"default"` | `"default"` (randomised), `"traction"`, `"braking"` (R 15 m, μmax 0.35, V_e 6 m/s, left turn), `"test"` (the held-out test set: R 20–30 m, μmax 0.25–0.35, V_e 5–6.5 m/s) | the listed values |
     | `direction` | `"random"` | `"traction"`, `"braking"` or `"random"` per episode | the listed values |
     | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` | the listed values |
     | `vehicle`, `vehicle_params`, `drive` | `"fpev2_kanon"`, None, None | car preset, field overrides, drive layout | presets; fields and ranges: README, car parameters; layouts |

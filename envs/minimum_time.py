@@ -32,7 +32,7 @@ from envs.core.limits.minimum_time import bang_bang_plan, braking_limit_curve
 from envs.core.roads.surfaces import MU_MAX_RANGE, is_mu_max, map_mu_max, road_from_segments
 from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles import longitudinal as lon
-from envs.task import Block, ObservationLayout, StagedTask, public_data
+from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 
 #: Speed scale of the observation [m/s].
 SPEED_SCALE = 20.0
@@ -143,7 +143,31 @@ SCENARIOS: dict[str, dict[str, Any]] = {
         "mu_default": 0.5,
         "friction_map": ((20.0, 25.0, 0.2),),
     },
+    # Held-out test distribution (train on `default`): longer tracks (40–80 m: higher peak
+    # speeds, a later switch to braking and a braking-limit curve over more of the map) and
+    # lower-μ patches (μmax 0.08–0.15 against 0.15–0.3: the braking distance across a patch
+    # doubles or more), placed over the longer tracks, up to 20 m long and in 90 % of the
+    # episodes. Car and prior as in `default` (the car sets the spaces).
+    "test": {
+        "x_final": (40.0, 80.0),
+        "patch_probability": 0.9,
+        "patch_mu": (0.08, 0.15),
+        "patch_start": (10.0, 60.0),
+        "patch_length": (5.0, 20.0),
+    },
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): 0 = `bang_bang_uniform` on the same episode, 1 = the
+#: oracle's time. A failed maneuver has limit_ratio 0 (never NaN), the lowest value.
+SCORE = Score(
+    "limit_ratio",
+    "bang_bang_uniform",
+    1.0,
+    floor=0.02,
+    why="bang_bang_uniform is the thesis' method without friction estimation, which brakes too late wherever "
+    "μmax is below its 0.5 guess (limit_ratio 0: a failed maneuver, finite and ranked lowest), and limit_ratio 1 "
+    "is the bang-bang optimum on the true map.",
+)
 
 
 def _mu(key: str, value: Any, item: Any) -> float:
@@ -690,11 +714,24 @@ class MinimumTimeEnv(TaskEnv):
     μmax; later rows override earlier ones, empty rows have x_start ≥ x_end),
     `prior_mu_default` (μmax elsewhere), `x_final` and `v_final_target`: what the driver knows.
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards): per episode (limit_ratio − m_ref) /
+    max(1 − m_ref, 0.02), m_ref the `bang_bang_uniform` baseline's limit_ratio on the same episode:
+    0 is the thesis' bang-bang method without friction estimation (a uniform μmax = 0.5 guess), 1
+    the oracle's time. limit_ratio is finite in every episode: 0 when the car fails (stops short,
+    runs out of time or misses Vf by more than `success_tolerance`), the lowest any episode can
+    score, so failures rank last. The uniform guess brakes too late wherever μmax lies below 0.5,
+    so on `default` and `test` the reference fails nearly always and the score is the
+    limit_ratio itself; it can exceed 1 slightly (the oracle's ideal force limit has no driving
+    resistance to help it brake). Score `scenario="test"` (held out) for generalisation,
+    `default` with seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"` (random), `"tab7"` (12 m, μ 0.27, 3 → 3 m/s), `"tab6"` (30 m, μ 0.2 on 20–25 m, 0.5 elsewhere, 3 → 3 m/s), `"tab4"` (the estimation road: 30 m, μ 0.2 on 15–25 m, 0.5 elsewhere) | the listed values |
+    | `scenario` | `"default"` | `"default"` (random), `"tab7"` (12 m, μ 0.27, 3 → 3 m/s), `"tab6"` (30 m, μ 0.2 on 20–25 m, 0.5 elsewhere, 3 → 3 m/s), `"tab4"` (the estimation road: 30 m, μ 0.2 on 15–25 m, 0.5 elsewhere), `"test"` (the held-out test set: 40–80 m, a patch of μ 0.08–0.15, 5–20 m long from 10–60 m, in 90 % of the episodes) | the listed values |
     | `vehicle`, `vehicle_params`, `drive` | FPEV2-Kanon, 4WD | preset, field overrides, `"4wd"`/`"fwd"`/`"rwd"` | presets; fields and ranges: README, car parameters; layouts |
     | `x_final` | (15, 40) | finish line Xf in m, number or (lo, hi) | [1, 200], or a (lo, hi) pair within |
     | `v_initial`, `v_final` | (1, 5), (1, 4) | start speed V0 and target Vf in m/s | [0.5, 30], or a (lo, hi) pair within |

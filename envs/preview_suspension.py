@@ -37,7 +37,7 @@ from envs.core.plants.halfcar import (
 from envs.core.roads.profiles import add_bumps, bump_spans, preview_scan, profile_at, random_profiles, taper
 from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 from envs.core.vehicles.presets import TRACTOR_PROTO
-from envs.task import Block, ObservationLayout, StagedTask, public_data
+from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 
 #: Surfaces of Lee-thesis Table 10 as ISO 8608 profiles (G_d(n0) [m³], waviness w = 2),
 #: G_d(n0) calibrated so that the passive tractor at 8 km/h gives Table 10's RMS body
@@ -190,7 +190,25 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "bumps": {"surface": "pave", "bumps": 3, "speed_kmh": 5.0},
     # Road transport at up to 40 km/h on pavement.
     "transport": {"surface": "pave", "speed_kmh": (20.0, 40.0), "bumps": 1},
+    # Held-out test distribution (train on `default`): any surface at 10–16 km/h (default: 8) with
+    # two speed bumps (default: none). The faster drive moves each surface's road spectrum up in
+    # frequency (f = V/wavelength), towards the 7 Hz wheel hop and away from the 1.4–2.1 Hz body
+    # modes, and a bump's input (V/0.6 m ≈ 4.6–7.4 Hz) lies above the body modes, where
+    # Lee's bump control softens the damper. Tractor, valve, LiDAR and rates as in `default`.
+    "test": {"speed_kmh": (10.0, 16.0), "bumps": 2},
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): improvement_body_accel_pct / 100, 0 = the passive twin
+#: built into the metric, 1 = no body acceleration at all (an unreachable bound).
+SCORE = Score(
+    "improvement_body_accel_pct",
+    None,
+    100.0,
+    floor=1.0,
+    why="The metric is already relative to the passive twin on the same road (0 %), and 100 % would be a body "
+    "without acceleration, a bound no damper that only dissipates reaches, so scores stay small (skyhook about "
+    "0.09 on default).",
+)
 
 
 def tractor_field_validators() -> dict[str, Validator]:
@@ -770,11 +788,19 @@ class PreviewSuspensionEnv(TaskEnv):
     over the substeps, W: ≤ 0 by construction, c ≥ 0; reported as a guard that the damper
     never adds energy). There is no physical-limit oracle.
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards): per episode improvement_body_accel_pct / 100:
+    0 is the passive twin on the same road (the metric's own reference, so no baseline is run),
+    1 a body with no acceleration at all, a bound no semi-active damper reaches: scores are
+    fractions of a perfect ride, small for every controller. Score `scenario="test"` (held out)
+    for generalisation, `default` with seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"`, `"field"` (3–15 km/h, 2 bumps), `"bumps"` (pave, 3 bumps, 5 km/h: Table 8), `"transport"` (pave, 20–40 km/h, 1 bump) | the listed values |
+    | `scenario` | `"default"` | `"default"`, `"field"` (3–15 km/h, 2 bumps), `"bumps"` (pave, 3 bumps, 5 km/h: Table 8), `"transport"` (pave, 20–40 km/h, 1 bump), `"test"` (the held-out test set: a random surface at 10–16 km/h with 2 bumps) | the listed values |
     | `surface` | `"random"` | `"pave"`, `"bush"`, `"offroad"`, `"grass"`, `"pebble"` or `"random"` (uniform per episode) | the listed values |
     | `speed_kmh` | 8.0 | driving speed [km/h], a number or a (lo, hi) range | [1, 40], or a (lo, hi) pair within |
     | `bumps` | 0 | speed bumps per episode (at most one per 10 m of travel) | integer [0, 8] |

@@ -14,7 +14,7 @@ from envs.core import rng
 from envs.core.batch import BatchState, batch_field
 from envs.core.plants.friction import KarnoppParams, LuGreParams, PlantState, karnopp_step, lugre_step
 from envs.core.plants.positioning import DURATION, LENGTH, START, paper_moves, reference
-from envs.task import Block, LogScale, ObservationLayout, StagedTask
+from envs.task import Block, LogScale, ObservationLayout, Score, StagedTask
 
 #: Error scale of the observation and the reward: errors are seen as log10(1 + |e|/1 µm) over
 #: 6 decades (1 µm … 1 m ↦ 0.05 … 1).
@@ -92,7 +92,37 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     # Jeon-2000: eq. 36 with T = 16 s, controller and plant at 10 kHz (0.1 ms).
     "paper": {"reference": "paper", "policy_frequency": 10000, "simulation_frequency": 10000},
     "step": {"reference": "step"},
+    # Held-out test distribution (train on `default`): the plant is no longer Table 1's, and the
+    # moves are longer. Mass 0.5–2 kg (default 1 kg; the PID's gains and the adaptive law's
+    # first estimate use Table 2's m̂₀ = 1.5 kg, 3× the lightest), Coulomb friction 0.5–1.5 N and static
+    # friction 1.5–2.5 N (1 and 1.5 N in default: another breakaway force and stick-slip gap);
+    # moves of 2–4 m (default 1 cm–2 m) over 1–3 s (default 0.5–2 s), so the peak reference
+    # acceleration 2πL/T² stays ≤ 25 m/s² and a 2-kg stage needs at most half the 100 N force
+    # limit. (Millimetre moves were tried: there the PID's dwell error falls to the adaptive
+    # law's, ≈ 12 µm, and the set no longer tells the compensation apart.) Force limit and
+    # rates as in `default`.
+    "test": {
+        "mass": (0.5, 2.0),
+        "coulomb": (0.5, 1.5),
+        "static": (1.5, 2.5),
+        "move_length": (2.0, 4.0),
+        "move_duration": (1.0, 3.0),
+    },
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): log10(m_pid / m) / log10(m_pid / 1 nm) of the dwell
+#: error m [µm]: 0 = `pid` on the same episode, 1 = a dwell error of 1 nm.
+SCORE = Score(
+    "dwell_error_um",
+    "pid",
+    0.0,
+    kind="log",
+    floor=1e-3,
+    higher_is_better=False,
+    why="The PID is the linear servo that stick-slip leaves with dwell errors of about 0.2 mm on the default "
+    "moves and 1 nm (1e-3 µm) the scale of the finest encoder the env models, so a score is the share of the "
+    "decades between the two that an agent removes.",
+)
 
 #: Physical ranges of the keywords: precision stages of 10 g to 100 kg on linear guides and
 #: their friction (LuGre bristle stiffness for micrometre presliding, Stribeck velocities of
@@ -454,11 +484,20 @@ class StickSlipEnv(TaskEnv):
     the reference does not have) and `control_effort` (RMS force, N). There is no
     physical-limit oracle: zero error is the ideal.
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards), on a log scale since zero error has no finite
+    ratio: per episode log10(m_ref / m) / log10(m_ref / 1e-3 µm), m the dwell_error_um (µm) and
+    m_ref the `pid` baseline's on the same episode: 0 is the PID, 1 a dwell error of 1 nm, the
+    finest encoder resolution the env models (`position_noise_std` ≥ 1 nm); each decade of error
+    removed adds the same. Score `scenario="test"` (held out) for generalisation, `default` with
+    seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"` (random moves, 1 kHz control), `"paper"` (eq. 36, 10 kHz control as in the paper), `"step"` (µm–mm point-to-point moves) | the listed values |
+    | `scenario` | `"default"` | `"default"` (random moves, 1 kHz control), `"paper"` (eq. 36, 10 kHz control as in the paper), `"step"` (µm–mm point-to-point moves), `"test"` (the held-out test set: mass 0.5–2 kg, F_c 0.5–1.5 N, F_s 1.5–2.5 N, moves of 2–4 m over 1–3 s) | the listed values |
     | `reference` | `"random"` | `"paper"` (eq. 36, T = 16 s), `"random"`, `"step"` | the listed values |
     | `friction_model` | `"lugre"` | `"lugre"` or `"karnopp"` | the listed values |
     | `moves` | 4 | moves of a generated reference | integer [1, 8] |

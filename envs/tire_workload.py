@@ -23,7 +23,7 @@ from envs.core.tires.combined_slip import (
     workload,
 )
 from envs.core.tires.curves import slip_ratio
-from envs.task import Block, ObservationLayout, StagedTask, public_data
+from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
@@ -105,7 +105,35 @@ SCENARIOS: dict[str, dict[str, Any]] = {
     "tab9": dict(TAB9),
     # The cornering experiments (Fig. 41–43): α follows a corner's profile, torque only.
     "cornering": {**TAB9, "task": "slip_angle"},
+    # Held-out test distribution (train on `default`): the operating point is moved out of
+    # every training range. Faster (20–30 m/s against 5–20: a slip error decays more slowly,
+    # λ̇ ∝ 1/V), heavier loads (3.5–5.5 kN against 1.5–3.5) on low μmax (0.1–0.3 against
+    # 0.3–1: snow to wet), so the torque that holds a slip (μmax N r, 0.35–1.65 kN of force)
+    # differs from the training draws. A controller that tracks a slip target scores the same
+    # at any such scale (the metrics are forces over μmax N), so the tire's shape moves too:
+    # peak slip λp0 0.10–0.22 (the baselines assume the nominal 0.16, the range's middle) and
+    # φ = C_y/C_x 0.6–1.0 (default 0.8) move the optimal (λ, α). Rig, task and actuator as in `default`
+    # (they scale the spaces); μmax N r stays within torque_max.
+    "test": {
+        "speed": (20.0, 30.0),
+        "normal_load": (3500.0, 5500.0),
+        "mu_max": (0.1, 0.3),
+        "lambda_p0": (0.1, 0.22),
+        "phi": (0.6, 1.0),
+    },
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): 0 = `fixed_slip` on the same episode, 1 = the tire's
+#: numerically optimal (λ, α).
+SCORE = Score(
+    "directed_workload",
+    "fixed_slip",
+    "oracle_directed_workload",
+    floor=0.01,
+    why="fixed_slip is the conventional method (SRC at ±λp0 whatever the slip angle) and the oracle the tire's "
+    "optimal (λ, α), so a score is the share of the directed force fixed slip leaves that an agent recovers; "
+    "the 0.01 floor covers nearly longitudinal directions, where fixed slip already is optimal.",
+)
 
 #: Physical ranges of the keywords: a road car's, formula-student car's or light truck's
 #: wheel (as VehicleParams' VEHICLE_BOUNDS) from walking pace to 216 km/h, on ice to racing
@@ -561,11 +589,20 @@ class TireWorkloadEnv(TaskEnv):
     and `oracle_slip_angle_target` (the optimal λ and α now; used only by the
     `optimal_pair` oracle baseline).
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards): per episode (directed_workload − m_ref) /
+    max(oracle_directed_workload − m_ref, 0.01), m_ref the `fixed_slip` baseline's
+    directed_workload on the same episode: 0 is the conventional fixed slip ratio, 1 the tire
+    model's numerically optimal (λ, α). The floor keeps the span finite where fixed slip already
+    is optimal (θ near 0° or 180°, a purely longitudinal force). Score `scenario="test"` (held
+    out) for generalisation, `default` with seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"`, `"tab9"` (Tab. 9 wheel: V 10 m/s, N 2500 N, μmax 1, λp0 0.16, φ 0.8), `"cornering"` (Tab. 9 wheel, `slip_angle` task) | the listed values |
+    | `scenario` | `"default"` | `"default"`, `"tab9"` (Tab. 9 wheel: V 10 m/s, N 2500 N, μmax 1, λp0 0.16, φ 0.8), `"cornering"` (Tab. 9 wheel, `slip_angle` task), `"test"` (the held-out test set: V 20–30 m/s, N 3.5–5.5 kN, μmax 0.1–0.3, λp0 0.10–0.22, φ 0.6–1.0) | the listed values |
     | `task` | `"direction"` | `"direction"` or `"slip_angle"` | the listed values |
     | `tire_model` | `"magic_formula"` | `"lambda_method"`, `"brush"`, `"magic_formula"` | the listed values |
     | `theta_deg` | (0, 180) | force direction θ in degrees, number or (lo, hi) range | [0, 180], or a pair within |

@@ -39,7 +39,7 @@ from envs.core.roads.surfaces import (
 )
 from envs.core.tires.curves import slip_ratio
 from envs.core.vehicles import longitudinal as lon
-from envs.task import Block, ObservationLayout, StagedTask, public_data
+from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 
 #: Speed scale of the observation [m/s]: the scenarios run between 2 and 20 m/s.
 SPEED_SCALE = 20.0
@@ -124,7 +124,35 @@ SCENARIOS: dict[str, dict[str, Any]] = {
         "policy_frequency": 1000,
         "simulation_frequency": 1000,
     },
+    # Held-out test distribution (train on `default`): what the slip controller depends on is
+    # shifted. Surfaces: plain μmax numbers between the library's peaks (ice 0.05, snow 0.19,
+    # wet cobblestone 0.38, wet asphalt 0.80) give Magic-Formula curves, a curve family the
+    # default never shows, mixed with three road-limited library surfaces; patches of other
+    # surfaces, longer (10–25 m, so the car settles on them) and more often; faster starts
+    # (6–9 m/s: the slip ratio answers a torque change more slowly, λ̇ ∝ 1/V, and the motors'
+    # power limit, P/ω below the torque limit above ≈ 12 m/s, binds for more of the run). Car,
+    # rates and noise as in `default` (the car sets the spaces).
+    "test": {
+        "surface": (0.1, 0.15, 0.25, 0.45, 0.7, "wet_asphalt", "wet_cobblestone", "snow"),
+        "surface_weights": None,
+        "patch_probability": 0.7,
+        "patch_surfaces": (0.08, 0.3, "ice", "snow"),
+        "patch_start": (5.0, 20.0),
+        "patch_length": (10.0, 25.0),
+        "v_initial": (6.0, 9.0),
+    },
 }
+
+#: The leaderboard's per-episode score (envs.task.Score): 0 = `full_throttle` on the same episode, 1 = the limit.
+SCORE = Score(
+    "mean_accel",
+    "full_throttle",
+    "oracle_mean_accel",
+    floor=0.05,
+    why="Full throttle is the car without slip control and the oracle the most road and motors allow, so a score "
+    "is the share of that gap an agent closes; the 0.05 m/s² floor (under 2 % of the mean) covers motor-limited "
+    "roads, where full throttle already is the limit.",
+)
 
 
 def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -527,11 +555,20 @@ class TractionEnv(TaskEnv):
     `info` at every step also holds `dt` and, privileged and labelled so, `oracle_slip_peak`
     (the true peak slip under each driven wheel, used only by the `src_oracle` baseline).
 
+    ## Score
+
+    `SCORE` (`envs.task.Score`, for leaderboards): per episode (mean_accel − m_ref) /
+    max(oracle_mean_accel − m_ref, 0.05 m/s²), m_ref the `full_throttle` baseline's mean_accel on
+    the same episode: 0 is full throttle, 1 the physical limit above. Full throttle is what the car
+    does without slip control; the floor keeps the span finite on motor-limited roads (dry asphalt
+    or cobblestone), where full throttle already is the limit. Score `scenario="test"` (held out)
+    for generalisation, `default` with seeds from 1000 for the in-distribution test set.
+
     ## Arguments
 
     | Keyword | Default | Meaning | Allowed |
     |---|---|---|---|
-    | `scenario` | `"default"` | `"default"` (FPEV2-Kanon, random surface and patch, 2–6 m/s start, 3 s) or `"tab15"` (E-Runner FWD from 10 m/s on the calibrated track surface, window 10→15 m/s, 2.5 s, 1 kHz) | the listed values |
+    | `scenario` | `"default"` | `"default"` (FPEV2-Kanon, random surface and patch, 2–6 m/s start, 3 s) `"tab15"` (E-Runner FWD from 10 m/s on the calibrated track surface, window 10→15 m/s, 2.5 s, 1 kHz) or `"test"` (the held-out test set: Magic-Formula μmax 0.1, 0.15, 0.25, 0.45, 0.7 mixed with wet asphalt, wet cobblestone and snow, a 10–25 m patch of μmax 0.08, 0.3, ice or snow in 70 % of the episodes, 6–9 m/s start) | the listed values |
     | `vehicle` | `"fpev2_kanon"` | preset: `"fpev2_kanon"`, `"e_runner"` | the listed values |
     | `vehicle_params` | `None` | dict overriding `VehicleParams` fields, e.g. `{"mass": 900}` | fields and ranges: README, car parameters |
     | `drive` | preset | `"4wd"`, `"fwd"`, `"rwd"` | `None` or the listed values |
