@@ -40,6 +40,7 @@ nav:
   - Command line: cli.md
   - Design: design.md
   - Adding an environment: adding_an_env.md
+  - Leaderboard: leaderboard.md
   - Results: results.md
   - Calibration: calibration.md
   - References: references.md

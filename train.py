@@ -9,6 +9,7 @@ Flags follow rl-baselines3-zoo. Hyperparameters come from configs/<algo>.yml key
 The env runs as one native batched vector env behind an SB3 VecEnv adapter. A run folder
 LOG/<algo>/<env>_<k>/ receives config.yml (the resolved configuration), model.zip and
 vecnormalize.pkl (final), best_model.zip and best_vecnormalize.pkl (best periodic evaluation),
+evaluations.csv (every periodic evaluation: timesteps, mean return, metric means),
 TensorBoard logs (when tensorboard is installed: pip install -e ".[tensorboard]") and the
 final scoreboard. Every file is written atomically. Ctrl-C or SIGTERM stops after the current
 step and saves a checkpoint that --resume continues (a second one stops at once, unsaved).
@@ -45,6 +46,7 @@ from agents.cli import (
     load_run_config,
     report,
     seed_type,
+    set_signal_handlers,
     sigterm_as_interrupt,
     want_progress,
 )
@@ -110,6 +112,15 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="SECONDS",
         help="stop training after this wall-clock time (model saved as at the end); default: none",
+    )
+    parser.add_argument(
+        "--checkpoint-freq",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also save model.zip and vecnormalize.pkl every N timesteps, so a run killed without a signal "
+        "(power loss, a cluster pre-emption) resumes from there with --resume; <= 0: only at the end and on a "
+        "signal (default: %(default)s)",
     )
     parser.add_argument("-f", "--log-folder", default="logs", help="root of the run folders (default: %(default)s)")
     parser.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto (default: %(default)s)")
@@ -298,6 +309,26 @@ def residual_spec(run: dict[str, Any]) -> Any:
     return residual_spec_of(run.get("residual"), str(Path(run["run_dir"]) / "config.yml"))
 
 
+def record_evaluation(path: Path, timesteps: int, mean_return: float, metrics: dict[str, np.ndarray]) -> None:
+    """Add a periodic evaluation's row to evaluations.csv (timesteps, mean return, each metric's mean over
+    its finite episodes): the learning curve, for sample-efficiency plots. Rewritten atomically."""
+    import csv
+    import io
+
+    from agents.sb3 import atomic_write
+
+    means = {k: float(np.nanmean(v)) if np.isfinite(v).any() else float("nan") for k, v in metrics.items()}
+    row = {"timesteps": timesteps, "mean_return": mean_return, **means}
+    rows = list(csv.DictReader(io.StringIO(path.read_text()))) if path.is_file() else []
+    rows.append(row)
+    columns = list(dict.fromkeys(key for r in rows for key in r))
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, columns, restval="nan")
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write(path, lambda p: Path(p).write_text(buffer.getvalue()))
+
+
 def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
     """Periodic deterministic evaluation on fixed seeds; keeps the best model and its statistics."""
     from stable_baselines3.common.callbacks import BaseCallback
@@ -345,6 +376,7 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
             )
             result = rollout(eval_env, controller, seed=EVAL_SEED)
             mean_return = float(np.mean(result.returns))
+            record_evaluation(run_dir / "evaluations.csv", int(self.num_timesteps), mean_return, result.metrics)
             self.logger.record("eval/mean_return", mean_return)
             for key, values in result.metrics.items():
                 if np.isfinite(values).any():
@@ -399,6 +431,25 @@ def progress_bar_callback(total: int) -> Any:
             self.pbar = callbacks.tqdm(total=total, unit="step")
 
     return ProgressBar()
+
+
+def checkpoint_callback(run_dir: Path, venv: Any, every: int) -> Any:
+    """Save the model and its normalisation statistics every `every` timesteps (atomically, as at the end)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from agents.sb3 import save_agent
+
+    class Checkpoint(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.next_save = (self.model.num_timesteps // every + 1) * every
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= self.next_save:
+                self.next_save += every
+                save_agent(self.model, venv, run_dir)
+            return True
+
+    return Checkpoint()
 
 
 def time_budget_callback(seconds: float) -> Any:
@@ -503,6 +554,7 @@ def train(
     resume: bool,
     time_budget: float | None = None,
     tensorboard_log: str | None = None,
+    checkpoint_freq: int = 0,
 ) -> Path:
     """Build (or load) and train the run's agent; raises Interrupted after a signal."""
     from agents.sb3 import atomic_write, save_agent
@@ -514,6 +566,8 @@ def train(
     model = training_model(run, venv, device, resume, tensorboard)
     if time_budget is not None:
         callbacks.append(time_budget_callback(time_budget))
+    if checkpoint_freq > 0:
+        callbacks.append(checkpoint_callback(run_dir, venv, checkpoint_freq))
     planned, note = planned_timesteps(model, run["n_timesteps"])
     run["n_timesteps_rounded"] = planned
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -541,7 +595,7 @@ def learn(model: Any, remaining: int, callbacks: list[Any], resume: bool, tb_log
     """model.learn with SignalStop as the SIGINT / SIGTERM handler; returns the signal that
     stopped it, or None. Raises Interrupted on a second signal."""
     stop = SignalStop()
-    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    previous = set_signal_handlers(stop)
     try:
         if remaining > 0:
             callback = [*callbacks, stop.callback()]
@@ -655,6 +709,7 @@ def main(argv: list[str] | None = None) -> int:
                 resume=bool(args.resume),
                 time_budget=args.time_budget,
                 tensorboard_log=args.tensorboard_log,
+                checkpoint_freq=args.checkpoint_freq,
             )
             if args.score_episodes > 0:
                 score(run, args.score_episodes, args.score_seed, args.device, progress)

@@ -14,6 +14,7 @@ import os
 import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from typing import Any, Iterator, NoReturn, TextIO
 
@@ -133,6 +134,15 @@ def check_device(device: str, flag: str = "--device") -> None:
         raise CliError(f"{flag} {device!r}: no CUDA device is available here (use cpu or auto)")
 
 
+def set_signal_handlers(handler: Any) -> dict[int, Any]:
+    """Install `handler` for SIGINT and SIGTERM; the previous handlers. Off the main thread (a Ray Tune
+    trial runs its function in a thread) nothing is installed: Python delivers signals to the main
+    thread only, whose owner decides, and a killed trial resumes from its checkpoint."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+
 @contextlib.contextmanager
 def sigterm_as_interrupt() -> Iterator[None]:
     """SIGTERM (schedulers, `kill`) and SIGINT both raise KeyboardInterrupt while inside, so
@@ -142,7 +152,7 @@ def sigterm_as_interrupt() -> Iterator[None]:
     def interrupt(signum: int, frame: Any) -> None:
         raise KeyboardInterrupt
 
-    previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    previous = set_signal_handlers(interrupt)
     try:
         yield
     finally:

@@ -10,7 +10,7 @@ Pages made at build time, never committed, so they cannot drift from their sourc
   baselines (`baselines.BASELINES`: name, class, first sentence of the docstring);
 - `baselines.md`: every baseline of the registry, the controller protocol and the README's
   Baselines section;
-- `cli.md`: the README's train.py and evaluate.py sections and their `--help` output.
+- `cli.md`: the README's train.py, evaluate.py and leaderboard.py sections and their `--help` output.
 
 On every page (the hand-written docs/*.md too), a relative link to a repository file outside
 docs/ (a page of the site cannot link to it) is turned into its text; a link to README.md
@@ -375,12 +375,16 @@ def cli_page() -> str:
     out = [
         "# Command line",
         "",
-        "Two scripts: `train.py` trains an agent and scores it, `evaluate.py` scores baselines and "
-        "trained agents on the same seeded episodes. The `--help` texts below are captured when "
-        "the site is built.",
+        "Three scripts: `train.py` trains an agent and scores it, `evaluate.py` scores baselines and "
+        "trained agents on the same seeded episodes, `leaderboard.py` runs whole campaigns of them. The "
+        "`--help` texts below are captured when the site is built.",
         "",
     ]
-    for prefix, script in (("## Training", "train.py"), ("## Scoring", "evaluate.py")):
+    for prefix, script in (
+        ("## Training", "train.py"),
+        ("## Scoring", "evaluate.py"),
+        ("## Leaderboard", "leaderboard.py"),
+    ):
         readme_section = section(text, prefix)
         if readme_section is None:
             log.warning("README.md has no '%s' section", prefix)

@@ -81,7 +81,7 @@ class StagedTask:
         truncated = (self.steps >= self.max_steps) & ~terminated  # an episode that ended by itself is not cut
         self.observe(slice(None), record)
         self.accumulate(record)
-        return self.obs, sum(reward_terms.values()), terminated, truncated, reward_terms
+        return self.obs, total(reward_terms), terminated, truncated, reward_terms
 
     def advance(self, action: np.ndarray) -> Any:
         raise NotImplementedError
@@ -98,6 +98,15 @@ class StagedTask:
 
     def accumulate(self, record: Any) -> None:
         """Nothing to accumulate unless the task says so."""
+
+
+def total(reward_terms: Arrays) -> np.ndarray:
+    """The reward: the terms' sum in insertion order (a + b + …, as a task would write it by hand)."""
+    terms = iter(reward_terms.values())
+    reward = next(terms)
+    for term in terms:
+        reward = reward + term
+    return reward
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,26 @@
+# A tiny suite that runs end to end in CI (a few minutes on 2 CPUs): two envs, PPO, two seeds,
+# budgets far too small to learn anything. It checks the machinery, not the agents.
+name: smoke
+envs:
+  chassis/Traction-v0:
+    algos: [ppo]
+    seeds: [0, 1]
+    timesteps: 2048
+    n_envs: 8
+    eval_freq: 1024
+    checkpoint_freq: 1024
+    env_kwargs: {duration: 0.5}
+    baselines: [full_throttle, src]
+    test_sets:
+      default: {episodes: 8, seed: 1000, env_kwargs: {duration: 0.5}}
+      test: {episodes: 8, seed: 2000, env_kwargs: {scenario: test, duration: 0.5}}
+  chassis/StickSlip-v0:
+    algos: [ppo]
+    seeds: [0]
+    timesteps: 2048
+    n_envs: 8
+    eval_freq: 100000   # none: a StickSlip evaluation (10 kHz physics) costs more than this training
+    checkpoint_freq: 2048
+    baselines: [pid, adaptive]
+    test_sets:
+      default: {episodes: 4, seed: 1000}
