@@ -183,17 +183,22 @@ def _count(where: str, key: str, value: Any, default: int, allow_config: bool = 
     return value
 
 
+def _check_keys(where: str, data: Any, allowed: set[str]) -> None:
+    """`data` is a mapping whose keys are among `allowed`."""
+    if not isinstance(data, dict):
+        raise SuiteError(f"{where}: expected a mapping with keys among {sorted(allowed)}, got {data!r}")
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise SuiteError(f"{where}: unknown keys {unknown}; expected some of {sorted(allowed)}")
+
+
 def parse_env(env_id: str, entry: Any) -> EnvPlan:
     import envs
 
     where = f"envs.{env_id}"
     if env_id not in envs.ENVIRONMENTS:
         raise SuiteError(f"{where}: unknown env; choose from {list(envs.ENVIRONMENTS)}")
-    if not isinstance(entry, dict):
-        raise SuiteError(f"{where}: expected a mapping, got {entry!r}")
-    unknown = sorted(set(entry) - ENV_KEYS)
-    if unknown:
-        raise SuiteError(f"{where}: unknown keys {unknown}; expected some of {sorted(ENV_KEYS)}")
+    _check_keys(where, entry, ENV_KEYS)
     timesteps, budget = entry.get("timesteps"), entry.get("time_budget")
     if timesteps is None and budget is None:
         raise SuiteError(f"{where}: give timesteps, time_budget or both")
@@ -224,11 +229,7 @@ def _scale(where: str, value: Any) -> float:
 
 
 def parse_suite(data: Any, source: str = "suite") -> Suite:
-    if not isinstance(data, dict):
-        raise SuiteError(f"{source}: expected a mapping with keys {sorted(SUITE_KEYS)}")
-    unknown = sorted(set(data) - SUITE_KEYS)
-    if unknown:
-        raise SuiteError(f"{source}: unknown keys {unknown}; expected {sorted(SUITE_KEYS)}")
+    _check_keys(source, data, SUITE_KEYS)
     name, entries = data.get("name"), data.get("envs")
     if not (isinstance(name, str) and name.strip()):
         raise SuiteError(f"{source}: name must be a non-empty string")

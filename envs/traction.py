@@ -322,6 +322,7 @@ class TractionTask(LongitudinalCar, StagedTask):
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.episode = Episode.zeros(num_envs, axles=self.n_axles)
         self.action_change = np.zeros(num_envs)  # ‖a_t − a_{t−1}‖² of the last step
+        self.no_penalty = np.zeros(num_envs)  # the action-rate term at weight 0 (no allocation per step)
         self.car_window = SpeedWindow.zeros(num_envs)
         self.oracle_mean_accel = np.zeros(num_envs)
         self.oracle_time_to_target = np.zeros(num_envs)
@@ -409,7 +410,7 @@ class TractionTask(LongitudinalCar, StagedTask):
         weight = self.config["action_rate_weight"]
         return {
             "reward_accel": record.mean_accel * (1.0 / GRAVITY),
-            "reward_action_rate": -weight * self.action_change if weight else np.zeros(self.num_envs),
+            "reward_action_rate": -weight * self.action_change if weight else self.no_penalty,
         }
 
     def accumulate(self, record: lon.StepRecord) -> None:

@@ -1,0 +1,182 @@
+"""leaderboard.py: bad suites refused before any trial; the smoke suite end to end on an embedded Ray
+(outputs exist and parse, the aggregate is computed); a rerun skips everything; a campaign killed
+mid-training resumes its trial from the checkpoint and ends with the timesteps of an uninterrupted run."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+import leaderboard
+from agents.campaign import Trial, read_record, trials_of
+from agents.suite import SuiteError, load_suite, parse_suite
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "configs" / "leaderboard-smoke.yml"
+GOOD = {
+    "name": "t",
+    "envs": {
+        "chassis/Traction-v0": {
+            "algos": ["ppo"],
+            "seeds": [0],
+            "timesteps": 1024,
+            "test_sets": {"default": {"episodes": 4, "seed": 1000}},
+        }
+    },
+}
+
+
+def _with(path: list[str], value) -> dict:
+    data = yaml.safe_load(yaml.safe_dump(GOOD))
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return data
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"name": "t", "envs": {"chassis/Nope-v0": GOOD["envs"]["chassis/Traction-v0"]}}, "unknown env"),
+        (_with(["envs", "chassis/Traction-v0", "algos"], ["ppo", "dqn"]), "unknown algo 'dqn'"),
+        (_with(["envs", "chassis/Traction-v0", "algos"], ["residual:nope"]), "no baseline 'nope'"),
+        (_with(["envs", "chassis/Traction-v0", "baselines"], ["src", "nope"]), "unknown baselines ['nope']"),
+        (_with(["envs", "chassis/Traction-v0", "seeds"], [0, -1]), "seeds must be"),
+        (_with(["envs", "chassis/Traction-v0", "timesteps"], -5), "timesteps must be"),
+        (_with(["envs", "chassis/Traction-v0", "env_kwargs"], {"surface": "lava"}), "unknown surface"),
+        (_with(["envs", "chassis/Traction-v0", "test_sets"], {"default": {"episodes": 0}}), "episodes must be"),
+        (_with(["envs", "chassis/Traction-v0", "colour"], "red"), "unknown keys ['colour']"),
+        ({"envs": {}}, "name must be"),
+    ],
+)
+def test_a_bad_suite_is_one_line_naming_the_problem(data, message):
+    with pytest.raises(SuiteError, match=message.replace("[", r"\[").replace("]", r"\]")) as err:
+        parse_suite(data, "suite.yml")
+    assert "\n" not in str(err.value) and str(err.value).startswith("suite.yml")
+
+
+def test_the_cli_refuses_a_bad_or_malformed_suite_with_exit_2_before_any_trial(tmp_path, capsys):
+    malformed = tmp_path / "bad.yml"
+    malformed.write_text("name: x\nenvs: [unclosed\n")
+    negative = tmp_path / "neg.yml"
+    negative.write_text(yaml.safe_dump(_with(["envs", "chassis/Traction-v0", "seeds"], [-3])))
+    for suite, message in (
+        (malformed, "malformed YAML at line"),
+        (negative, "seeds must be"),
+        (tmp_path / "no.yml", "cannot read"),
+    ):
+        out = tmp_path / "out"
+        assert leaderboard.main(["run", "--suite", str(suite), "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("leaderboard.py: error:") and message in err and err.count("\n") == 1
+        assert not out.exists()  # nothing written, no trial started
+    assert leaderboard.main(["run", "--suite", str(SMOKE), "--only", "chassis/Cornering-v0"]) == 2
+    assert "not in suite" in capsys.readouterr().err
+    assert leaderboard.main(["report", "--out", str(tmp_path)]) == 2
+    assert "no suite.yml" in capsys.readouterr().err
+
+
+def test_the_committed_suites_are_valid_and_cover_every_env():
+    import envs
+
+    full = load_suite(ROOT / "configs" / "leaderboard.yml")
+    assert {plan.env_id for plan in full.envs} == set(envs.ENVIRONMENTS)
+    for plan in full.envs:
+        assert {"default", "test"} <= {t.name for t in plan.test_sets} and len(plan.seeds) >= 3
+    assert load_suite(SMOKE).name == "smoke"
+
+
+def _campaign(out: Path, *extra: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "RAY_ENABLE_UV_RUN_RUNTIME_ENV": "0"}
+    command = [sys.executable, str(ROOT / "leaderboard.py"), "run", "--suite", str(SMOKE), "--out", str(out), *extra]
+    return subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("smoke")
+    first = _campaign(out)
+    assert first.returncode == 0, first.stderr[-3000:]
+    return out, first
+
+
+def test_the_smoke_suite_runs_end_to_end(smoke):
+    out, _ = smoke
+    suite = load_suite(SMOKE)
+    for trial in trials_of(suite):
+        record = read_record(trial.record_path(out))
+        assert record["status"] == "finished" and record["timesteps"] == record["timesteps_planned"]
+    rows = list(csv.DictReader((out / "scores.csv").open()))
+    assert {"env_id", "test_set", "controller", "training_seed", "episode", "seed", "score"} <= set(rows[0])
+    traction = [r for r in rows if r["env_id"] == "chassis/Traction-v0" and r["test_set"] == "test"]
+    assert {r["controller"] for r in traction} == {"full_throttle", "src", "ppo"}
+    assert {r["training_seed"] for r in traction if r["controller"] == "ppo"} == {"0", "1"}
+    assert all(float(r["score"]) == 0.0 for r in traction if r["controller"] == "full_throttle")  # the reference
+    aggregate = list(csv.DictReader((out / "aggregate.csv").open()))
+    ppo = next(r for r in aggregate if r["controller"] == "ppo" and r["test_set"] == "default")
+    assert float(ppo["mean_low"]) <= float(ppo["mean"]) <= float(ppo["mean_high"])
+    assert 0.0 <= float(ppo["p_improve_src"]) <= 1.0 and ppo["runs"] == "2"
+    text = (out / "leaderboard.md").read_text()
+    assert (
+        "## chassis/Traction-v0 — `test`" in text and "physical limit" in text and "Learned agents across envs" in text
+    )
+    assert any(p.suffix == ".png" for p in (out / "plots").iterdir())
+
+
+def test_a_rerun_skips_every_finished_trial_and_scoring(smoke):
+    out, _ = smoke
+    stamps = {p: p.stat().st_mtime_ns for p in (out / "scores").rglob("*.json")}
+    records = {p: p.read_text() for p in (out / "trials").glob("*.yml")}
+    again = _campaign(out)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "3 trials, 3 finished before" in again.stdout and "up to date" in again.stdout
+    assert {p: p.stat().st_mtime_ns for p in (out / "scores").rglob("*.json")} == stamps
+    assert {p: p.read_text() for p in (out / "trials").glob("*.yml")} == records
+
+
+def test_a_killed_campaign_resumes_its_trial_from_the_checkpoint(tmp_path):
+    suite = tmp_path / "kill.yml"
+    data = yaml.safe_load(SMOKE.read_text())
+    entry = data["envs"]["chassis/Traction-v0"]
+    entry.update(
+        seeds=[0], timesteps=40960, checkpoint_freq=1024, eval_freq=100000, test_sets={"default": {"episodes": 2}}
+    )
+    suite.write_text(yaml.safe_dump({"name": "kill", "envs": {"chassis/Traction-v0": entry}}))
+    out = tmp_path / "out"
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    command = [sys.executable, str(ROOT / "leaderboard.py"), "run", "--suite", str(suite), "--out", str(out)]
+    process = subprocess.Popen(
+        command, cwd=ROOT, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    trial = trials_of(load_suite(suite))[0]
+    checkpoint = trial.run_dir(out) / "model.zip"
+    deadline = time.time() + 300
+    while not checkpoint.is_file() and time.time() < deadline and process.poll() is None:
+        time.sleep(0.2)
+    assert checkpoint.is_file(), "no checkpoint was written"
+    os.killpg(process.pid, signal.SIGKILL)  # the driver, the embedded Ray and its workers: no clean-up
+    process.wait()
+    assert read_record(trial.record_path(out)) is None  # the trial never finished
+    resumed = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    record = read_record(trial.record_path(out))
+    config = yaml.safe_load((trial.run_dir(out) / "config.yml").read_text())
+    assert record["status"] == "finished" and config.get("resumed") == 1
+    assert record["timesteps"] == 40960  # what the uninterrupted run ends with (40 collections of 1024)
+    assert json.loads(next((out / "scores").rglob("ppo__seed0.json")).read_text())["training_seed"] == 0
+
+
+def test_trial_names_and_folders_are_stable():
+    trial = Trial("chassis/Traction-v0", "residual:src", 3, 100, None, {}, -1, 10, 10)
+    assert trial.name == "chassis_Traction-v0__residual-src__seed3"
+    assert trial.run_dir(Path("o")) == Path("o/runs/chassis_Traction-v0/residual-src/seed_3/ppo/chassis_Traction-v0_1")
