@@ -180,3 +180,30 @@ def test_trial_names_and_folders_are_stable():
     trial = Trial("chassis/Traction-v0", "residual:src", 3, 100, None, {}, -1, 10, 10)
     assert trial.name == "chassis_Traction-v0__residual-src__seed3"
     assert trial.run_dir(Path("o")) == Path("o/runs/chassis_Traction-v0/residual-src/seed_3/ppo/chassis_Traction-v0_1")
+
+
+def test_the_search_space_maps_to_rl_zoo_entries():
+    from agents.search import entry_with, space
+
+    base = {"n_envs": 64, "policy": "MlpPolicy", "policy_kwargs": "dict(net_arch=[64, 64])", "learning_rate": 3e-4}
+    entry = entry_with(base, {"learning_rate": 1e-4, "net_arch": "[128, 128]", "log_std_init": -0.5, "n_steps": 256})
+    assert entry["learning_rate"] == 1e-4 and entry["n_steps"] == 256 and entry["n_envs"] == 64
+    assert entry["policy_kwargs"] == "dict(net_arch=[128, 128], log_std_init=-0.500)"
+    assert base["learning_rate"] == 3e-4  # the base entry is not changed
+    assert {"n_steps", "clip_range", "gae_lambda"} <= set(space("ppo")) and "tau" in space("sac")
+
+
+def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
+    out = tmp_path / "best.yml"
+    command = [sys.executable, str(ROOT / "leaderboard.py"), "tune", "--env", "chassis/Traction-v0", "--trials", "2"]
+    command += ["--timesteps", "1024", "--eval-episodes", "4", "--out", str(out), "--no-progress"]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    text = out.read_text()
+    assert text.startswith("# leaderboard.py tune --env chassis/Traction-v0 --algo ppo --trials 2")
+    block = yaml.safe_load(text)["chassis/Traction-v0"]
+    assert block["policy_kwargs"].startswith("dict(net_arch=") and 1e-5 <= block["learning_rate"] <= 3e-3
+    from agents.sb3 import load_hyperparams
+
+    assert load_hyperparams("ppo", "chassis/Traction-v0", out)["n_steps"] == block["n_steps"]  # train.py -c reads it

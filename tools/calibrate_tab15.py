@@ -102,7 +102,8 @@ def main() -> None:
     best = nelder_mead(loss, np.array(E_RUNNER_TRACK.params[6:9]), np.array([0.05, 15.0, 0.05]))
     surface = burckhardt_surface("e_runner_track", *best)
     print(
-        f"c1 = {best[0]:.4f}, c2 = {best[1]:.2f}, c3 = {best[2]:.4f}; peak λ = {surface.slip_peak:.4f}, μmax = {surface.mu_max:.4f}"
+        f"c1 = {best[0]:.4f}, c2 = {best[1]:.2f}, c3 = {best[2]:.4f}; "
+        f"peak λ = {surface.slip_peak:.4f}, μmax = {surface.mu_max:.4f}"
     )
     print(table(surface))
 

@@ -51,7 +51,8 @@ def main() -> None:
     args = parser.parse_args()
     header = " | ".join(f"c = {c:.2g}" for c in DAMPING)
     print(
-        f"Improvement of RMS body acceleration / RMS dynamic tire force against c = 1.5e4 N s/m [%]\n\n| surface | speed [km/h] | {header} | best c |"
+        "Improvement of RMS body acceleration / RMS dynamic tire force against c = 1.5e4 N s/m [%]\n\n"
+        f"| surface | speed [km/h] | {header} | best c |"
     )
     print("|---|---|" + "---|" * len(DAMPING) + "---|")
     for surface in args.surfaces:
