@@ -86,7 +86,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(str(err)) from None
     if not args.cpus_per_trial > 0 or args.max_concurrent < 0:
         raise CliError("--cpus-per-trial must be > 0 and --max-concurrent >= 0")
-    out = Path(args.out) if args.out else default_out(suite.name)
+    # Absolute: Ray Tune runs each trial in its own working directory.
+    out = (Path(args.out) if args.out else default_out(suite.name)).resolve()
     check_output_folder(out, "--out")
     out.mkdir(parents=True, exist_ok=True)
     save_suite(args.suite, out)

@@ -222,6 +222,7 @@ def init_ray(address: str | None, cpus: int | None = None) -> None:
 
     if ray.is_initialized():
         return
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # an embedded Ray reports nothing anywhere
     runtime_env = {"env_vars": dict(WORKER_ENV)}
     if address:
         ray.init(address=address, runtime_env=runtime_env, logging_level=logging.WARNING, log_to_driver=True)
@@ -252,7 +253,8 @@ def run_trials(trials: list[Trial], out: Path, cpus_per_trial: float, max_concur
         return
     tuner = tune.Tuner(
         tune.with_resources(train_trainable, {"cpu": cpus_per_trial}),
-        param_space={"out": str(out), "trial": tune.grid_search([trial.spec() for trial in trials])},
+        # an absolute folder: Tune runs each trial in a working directory of its own
+        param_space={"out": str(out.resolve()), "trial": tune.grid_search([trial.spec() for trial in trials])},
         tune_config=tune.TuneConfig(max_concurrent_trials=max_concurrent or None),
         run_config=tune.RunConfig(
             name=f"campaign-{int(time.time())}",

@@ -97,9 +97,10 @@ def test_the_committed_suites_are_valid_and_cover_every_env():
 
 
 def _campaign(out: Path, *extra: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "RAY_ENABLE_UV_RUN_RUNTIME_ENV": "0"}
-    command = [sys.executable, str(ROOT / "leaderboard.py"), "run", "--suite", str(SMOKE), "--out", str(out), *extra]
-    return subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    """The smoke suite with --out relative to the working directory (Tune runs trials in their own)."""
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    command = [sys.executable, str(ROOT / "leaderboard.py"), "run", "--suite", str(SMOKE), "--out", out.name, *extra]
+    return subprocess.run(command, cwd=out.parent, env=env, capture_output=True, text=True, timeout=600)
 
 
 @pytest.fixture(scope="module")
