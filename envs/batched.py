@@ -13,7 +13,6 @@ from typing import Any, Callable
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -285,9 +284,3 @@ class TaskVectorEnv(_TaskOwner, VectorEnv):
         if self.render_mode != "rgb_array":
             return None
         return tuple(self.task.render_frame(i) for i in range(self.num_envs))
-
-
-def box(high: np.ndarray) -> spaces.Box:
-    """A symmetric float32 observation box ±high."""
-    high = np.asarray(high, dtype=np.float32)
-    return spaces.Box(-high, high, dtype=np.float32)

@@ -16,7 +16,7 @@ from envs.core.vehicles.presets import VehicleParams
 
 
 class LongitudinalCar:
-    """Base of a batched task: vehicle, rates, the physics state of N cars, sensors."""
+    """Base of a straight-line task: the car (`car`, public), rates, the physics state of N cars, sensors."""
 
     def __init__(self, num_envs: int, config: dict[str, Any]):
         self.num_envs = num_envs

@@ -237,6 +237,10 @@ VEHICLE_VALIDATORS: dict[str, Validator] = {
 }
 
 
+#: What `env.car` is in the envs with a car (Traction-v0, MinimumTime-v0, Cornering-v0).
+CAR_DOC = "The car (VehicleParams): mass, geometry, motors, driven axles, λp0; public data, not privileged."
+
+
 def build_vehicle(config: Mapping[str, Any]) -> Any:
     """The VehicleParams of a validated config: preset, field overrides, drive layout."""
     from envs.core.vehicles.presets import vehicle_from_config

@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import (
+    CAR_DOC,
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
     Domain,
@@ -355,7 +356,7 @@ class CorneringTask(StagedTask):
         self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (5,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("limit_ratio", 1.0)
+        self.primary_metric = SCORE.primary
         self._check_steady_start()
 
     def _check_steady_start(self) -> None:
@@ -642,10 +643,6 @@ class CorneringTask(StagedTask):
         from envs.render.cornering import render_frame
 
         return render_frame(self, i)
-
-
-#: What `env.car` is (what a controller's engineer knows).
-CAR_DOC = "The car (VehicleParams): mass, geometry, motors, tires' λp0; public, not privileged."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> CorneringTask:

@@ -11,6 +11,7 @@ from gymnasium import spaces
 from envs.batched import TaskEnv, TaskVectorEnv
 from envs.car import LongitudinalCar
 from envs.config import (
+    CAR_DOC,
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
     Domain,
@@ -333,7 +334,7 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         self.obs = self.observation_layout.zeros(n)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("limit_ratio", 1.0)
+        self.primary_metric = SCORE.primary
         ranges = ("x_final", "mu_default")
         self.fixed_road = all(config[k][0] == config[k][1] for k in ranges) and (
             config["friction_map"] is not None or config["patch_probability"] == 0.0
@@ -617,10 +618,6 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         from envs.render.minimum_time import render_frame
 
         return render_frame(self, i)
-
-
-#: What `env.car` is (what a controller's engineer knows).
-CAR_DOC = "The car (VehicleParams): mass, geometry, motors, driven axles; public, not privileged."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> MinimumTimeTask:

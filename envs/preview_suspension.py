@@ -93,8 +93,8 @@ SUBSTEP_BYTES = 11 * 2 * 8
 #: The observation. K = `preview_points` scan heights at the distances d (`preview_window`); F = 1
 #: with `sensing_features=True`, else 0 (the four feature blocks are left out); s_max = the
 #: suspension's `travel` (`tractor_params`, 0.055 m); T_lidar = the LiDAR period 1/`lidar_frequency`
-#: (1/15 s). d is neither a width nor a scale: it is declared because `preview_window` moves the
-#: samples, so an agent is scored with the window it trained with, like the other keywords.
+#: (1/15 s). d, the scan distances, are set by `preview_window` (and `preview_points`): neither a width
+#: nor a scale, the window is an extra keyword, so an agent is scored with the window it trained with.
 OBSERVATION = ObservationLayout(
     (
         Block("body_accel", "body vertical acceleration above the front axle", "m/s²", ACCEL_SCALE, 5.0),
@@ -142,10 +142,10 @@ OBSERVATION = ObservationLayout(
     sizes={
         "F": ("sensing_features",),
         "K": ("preview_points",),
-        "d": ("preview_window", "preview_points"),
         "s_max": ("tractor_params",),
         "T_lidar": ("lidar_frequency",),
     },
+    extra_keywords=("preview_window",),
 )
 
 
@@ -441,14 +441,13 @@ class PreviewSuspensionTask(StagedTask):
         self.observation_layout = OBSERVATION.resolve(
             F=int(self.features),
             K=config["preview_points"],
-            d=self.distances,
             s_max=self.tractor_params.travel,
             T_lidar=self.scan_period,
         )
         self.obs = self.observation_layout.zeros(n)
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("improvement_body_accel_pct", 1.0)
+        self.primary_metric = SCORE.primary
         self.passive_current = float(current_for_damping(np.array(self.tractor_params.passive_damping), self.valve))
         # The twin's damping is what the valve gives at the passive current (equal to
         # passive_damping up to rounding): a controller commanding it matches the twin exactly.

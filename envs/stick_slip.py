@@ -253,7 +253,7 @@ class StickSlipTask(StagedTask):
         self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("dwell_error_um", -1.0)
+        self.primary_metric = SCORE.primary
 
     # ---------------------------------------------------------------- reset
     def reset(self, index: np.ndarray) -> None:

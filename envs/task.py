@@ -57,8 +57,9 @@ class Task(Protocol):
 class StagedTask:
     """Base of every task: the staged step, per-row random streams, truncation after `max_steps`.
 
-    Subclasses set `num_envs`, `config`, `dt`, `max_steps`, `observation_layout` (a layout with its
-    sizes resolved), `obs`, `steps`, `streams` and the spaces, and implement the stages.
+    Subclasses set `num_envs`, `config`, `dt`, `max_steps` (a number or one per row),
+    `observation_layout` (a layout with its sizes resolved), `obs`, `steps`, `streams` (or override
+    `seed`) and the spaces, and implement the stages.
     """
 
     num_envs: int
@@ -153,18 +154,22 @@ class Block:
 class ObservationLayout:
     """An observation as an ordered list of blocks (see the module docstring).
 
-    `sizes` maps each symbolic width or scale (e.g. "A") to the keywords that set it; `resolve`
-    gives a layout whose widths and scales are numbers, which builds and decodes observations.
+    `sizes` maps each symbolic width or scale (e.g. "A") to the keywords that set it;
+    `extra_keywords` names keywords that change what a block means without changing its width or
+    scale (where a scan's points lie). `resolve` gives a layout whose widths and scales are numbers,
+    which builds and decodes observations and keeps `sizes`, so that its `keywords` are the same.
     """
 
     def __init__(
         self,
         blocks: tuple[Block, ...],
         sizes: dict[str, tuple[str, ...]] | None = None,
+        extra_keywords: tuple[str, ...] = (),
         vectors: frozenset = frozenset(),
     ):
         self.blocks = blocks
         self.sizes = dict(sizes or {})
+        self.extra_keywords = tuple(extra_keywords)  # change what a block means, not its width or scale
         self.vectors = vectors  # blocks of symbolic width: decoded as (N, width) even when width is 1
         names = [block.name for block in blocks]
         if len(set(names)) != len(names):
@@ -180,15 +185,19 @@ class ObservationLayout:
 
     @property
     def keywords(self) -> tuple[str, ...]:
-        """The env keywords that change the observation (its size or scaling), in declaration order."""
+        """The env keywords that change the observation (its size, scaling or meaning), in declaration order."""
         seen: dict[str, None] = {}
         for keys in self.sizes.values():
             seen.update(dict.fromkeys(keys))
+        seen.update(dict.fromkeys(self.extra_keywords))
         return tuple(seen)
 
     def resolve(self, **values: float) -> "ObservationLayout":
         """The layout with symbolic widths and scales replaced by `values` (e.g. A=2)."""
-        missing = set(self.sizes) - set(values)
+        missing = {b.width for b in self.blocks if isinstance(b.width, str)} | {
+            b.scale for b in self.blocks if isinstance(b.scale, str)
+        }
+        missing -= set(values)
         if missing:
             raise ValueError(f"observation layout needs values for {sorted(missing)}")
 
@@ -199,7 +208,8 @@ class ObservationLayout:
             Block(b.name, b.meaning, b.unit, number(b.scale), b.bound, int(number(b.width))) for b in self.blocks
         )
         vectors = frozenset(b.name for b in self.blocks if isinstance(b.width, str))
-        return ObservationLayout(tuple(b for b in blocks if b.width > 0), vectors=vectors)  # width 0: switched off
+        kept = tuple(b for b in blocks if b.width > 0)  # width 0: a block switched off
+        return ObservationLayout(kept, self.sizes, self.extra_keywords, vectors)
 
     def _resolve_slices(self) -> None:
         start = 0
@@ -293,6 +303,11 @@ class Score:
     higher_is_better: bool = True
     reference_value: float = 0.0
     why: str = ""
+
+    @property
+    def primary(self) -> tuple[str, float]:
+        """(metric, +1 if higher is better else −1): the task's `primary_metric`, what scoreboards rank by."""
+        return self.metric, 1.0 if self.higher_is_better else -1.0
 
     def __call__(self, metrics: Arrays, reference: Arrays | None = None) -> np.ndarray:
         """Per-episode scores from the episode metrics of a controller and of the reference."""

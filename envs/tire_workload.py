@@ -285,7 +285,7 @@ class TireWorkloadTask(StagedTask):
         self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_actions,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("directed_workload", 1.0)
+        self.primary_metric = SCORE.primary
 
     # ---------------------------------------------------------------- reset
     def reset(self, index: np.ndarray) -> None:

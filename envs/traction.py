@@ -11,6 +11,7 @@ from gymnasium import spaces
 from envs.batched import TaskEnv, TaskVectorEnv
 from envs.car import LongitudinalCar
 from envs.config import (
+    CAR_DOC,
     VEHICLE_DEFAULTS,
     VEHICLE_VALIDATORS,
     Domain,
@@ -317,7 +318,7 @@ class TractionTask(LongitudinalCar, StagedTask):
         self.fixed_patches = None if fixed is None else [(a, b, resolve_surface(s, lp0)) for a, b, s in fixed]
         n_patches = len(fixed) if fixed is not None else 1
 
-        self.road = RoadBatch.empty(num_envs, n_patches)
+        self.road = RoadBatch.zeros(num_envs, patches=n_patches)
         self.streams = rng.seed_states(np.arange(num_envs))
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.episode = Episode.zeros(num_envs, axles=self.n_axles)
@@ -331,7 +332,7 @@ class TractionTask(LongitudinalCar, StagedTask):
         self.slip_peak = np.zeros((num_envs, self.n_axles))  # privileged, for info["oracle_slip_peak"]
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
         self.single_observation_space = self.observation_layout.space()
-        self.primary_metric = ("mean_accel", 1.0)
+        self.primary_metric = SCORE.primary
 
     # ---------------------------------------------------------------- reset
     def reset(self, index: np.ndarray) -> None:
@@ -462,10 +463,6 @@ class TractionTask(LongitudinalCar, StagedTask):
             "oracle_time_to_target": self.oracle_time_to_target[index],
             "limit_ratio": mean / np.where(np.abs(ideal_mean) > 1e-9, ideal_mean, np.nan),
         }
-
-
-#: What `env.car` is: the car's public data, what its engineer knows (not privileged).
-CAR_DOC = "The car (VehicleParams): mass, geometry, motors, driven axles; public, not privileged."
 
 
 def make_task(num_envs: int, kwargs: dict[str, Any]) -> TractionTask:

@@ -51,7 +51,7 @@ def test_motor_limits_torque_power_speed():
 
 
 def _road(surfaces, patch=None):
-    road = RoadBatch.empty(len(surfaces), 1)
+    road = RoadBatch.zeros(len(surfaces), patches=1)
     for i, name in enumerate(surfaces):
         road.set_row(i, SURFACES[name], [patch] if patch else [])
     road.refresh_families()

@@ -10,7 +10,7 @@ from envs.core.vehicles.presets import FPEV2_KANON
 
 def make_road(maps):
     """maps: list of (mu_default, [(x_start, x_end, mu), …]) → RoadBatch."""
-    road = RoadBatch.empty(len(maps), max(1, max(len(p) for _, p in maps)))
+    road = RoadBatch.zeros(len(maps), patches=max(1, max(len(p) for _, p in maps)))
     for i, (base, patches) in enumerate(maps):
         road.set_row(
             i, magic_formula_surface(base, 0.16), [(a, b, magic_formula_surface(m, 0.16)) for a, b, m in patches]

@@ -52,6 +52,9 @@ def test_writing_rows_leaves_the_others_and_a_missing_block_is_refused():
 
 def test_the_keywords_and_the_table_come_from_the_layout():
     assert LAYOUT.keywords == ("vehicle", "drive", "features", "scale_key")
+    assert LAYOUT.resolve(A=2, F=0, S=1.0).keywords == LAYOUT.keywords  # a resolved layout keeps them
+    moved = ObservationLayout(LAYOUT.blocks, LAYOUT.sizes, extra_keywords=("window", "drive"))
+    assert moved.keywords == ("vehicle", "drive", "features", "scale_key", "window")
     table = LAYOUT.table().splitlines()
     assert table[0].startswith("| Observation | Name | Width |")
     assert "| wheel speeds | `wheel` | A | m/s | / 20 | ±5 |" in table

@@ -54,7 +54,8 @@ class BatchState:
         return type(self)(**{name: np.array(value[index]) for name, value in self._arrays()}, **shared)
 
     def assign(self, index: Any, rows: "BatchState") -> None:
-        """Write `rows` (a batch of len(index) rows of the same type) into rows `index`."""
+        """Write `rows` (a batch of the same type: len(index) rows, or one row for an integer index)
+        into rows `index`."""
         for name, value in self._arrays():
             value[index] = getattr(rows, name)
 

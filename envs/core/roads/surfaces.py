@@ -18,6 +18,7 @@ from typing import Any, Sequence, Union
 
 import numpy as np
 
+from envs.core.batch import BatchState, batch_field, shared_field
 from envs.core.tires.curves import MF_SHAPE, burckhardt, burckhardt_peak, magic_formula, magic_formula_stiffness
 
 MU_MAX, SLIP_PEAK, MF_D, MF_B, MF_C, MF_E, BK_C1, BK_C2, BK_C3 = range(9)
@@ -104,28 +105,20 @@ def resolve_surface(spec: SurfaceSpec, lambda_p0: float) -> Surface:
 
 
 @dataclass
-class RoadBatch:
-    """Friction maps of a batch of environments.
+class RoadBatch(BatchState):
+    """Friction maps of a batch of environments, `RoadBatch.zeros(n, patches=K)`.
 
     base: (N, P) surface everywhere not covered by a patch; patch_start / patch_end: (N, K) [m];
     patch: (N, K, P). Patches with start ≥ end are empty. Rows are replaced in place on reset.
+    `magic` / `burck`: whether any row uses a Magic Formula / Burckhardt curve (the whole batch).
     """
 
-    base: np.ndarray
-    patch_start: np.ndarray
-    patch_end: np.ndarray
-    patch: np.ndarray
-    magic: bool = True
-    burck: bool = True
-
-    @classmethod
-    def empty(cls, num_envs: int, num_patches: int) -> "RoadBatch":
-        return cls(
-            base=np.zeros((num_envs, N_SURFACE_PARAMS)),
-            patch_start=np.zeros((num_envs, num_patches)),
-            patch_end=np.zeros((num_envs, num_patches)),
-            patch=np.zeros((num_envs, num_patches, N_SURFACE_PARAMS)),
-        )
+    base: np.ndarray = batch_field((N_SURFACE_PARAMS,))
+    patch_start: np.ndarray = batch_field(("patches",))
+    patch_end: np.ndarray = batch_field(("patches",))
+    patch: np.ndarray = batch_field(("patches", N_SURFACE_PARAMS))
+    magic: bool = shared_field(True)
+    burck: bool = shared_field(True)
 
     def set_row(self, index: int, base: Surface, patches: Sequence[tuple[float, float, Surface]]) -> None:
         """Write one environment's map; unused patch slots become empty."""
@@ -138,12 +131,6 @@ class RoadBatch:
             self.patch_start[index, k] = x_start
             self.patch_end[index, k] = x_end
             self.patch[index, k] = surface.vector
-
-    def take(self, index: np.ndarray) -> "RoadBatch":
-        """A copy holding rows `index`."""
-        return RoadBatch(
-            self.base[index], self.patch_start[index], self.patch_end[index], self.patch[index], self.magic, self.burck
-        )
 
     def refresh_families(self) -> None:
         """Record which curve families the batch's surfaces use (call after writing rows)."""
