@@ -208,3 +208,20 @@ def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
     from agents.sb3 import load_hyperparams
 
     assert load_hyperparams("ppo", "chassis/Traction-v0", out)["n_steps"] == block["n_steps"]  # train.py -c reads it
+
+
+def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_path):
+    from agents.campaign import run_trial
+    from agents.report import trial_table
+
+    suite = load_suite(SMOKE).only(["chassis/Traction-v0"])
+    good = trials_of(suite)[0]
+    bad = Trial(**{**good.spec(), "env_kwargs": {"surface": "lava"}})  # a suite would refuse it; a trial can fail
+    record = run_trial(bad, tmp_path)
+    assert record["status"] == "failed" and "unknown surface 'lava'" in record["error"]
+    assert read_record(bad.record_path(tmp_path))["status"] == "failed"
+    good_record = good.record_path(tmp_path)
+    good_record.parent.mkdir(parents=True, exist_ok=True)
+    good_record.write_text(bad.record_path(tmp_path).read_text())  # the report reads the suite's trial names
+    rows = "\n".join(trial_table(suite, tmp_path))
+    assert "**failed**: " in rows and "lava" in rows and "not run or interrupted" in rows  # seed 1 never ran
