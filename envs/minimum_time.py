@@ -162,12 +162,14 @@ SCENARIOS: dict[str, dict[str, Any]] = {
 #: oracle's time. A failed maneuver has limit_ratio 0 (never NaN), the lowest value.
 SCORE = Score(
     "limit_ratio",
-    "bang_bang_uniform",
+    None,
     1.0,
     floor=0.02,
-    why="bang_bang_uniform is the thesis' method without friction estimation, which brakes too late wherever "
-    "μmax is below its 0.5 guess (limit_ratio 0: a failed maneuver, finite and ranked lowest), and limit_ratio 1 "
-    "is the bang-bang optimum on the true map.",
+    reference_value=0.0,
+    why="limit_ratio is already the share of the optimum reached: 1 is the bang-bang optimum on the true map, 0 a "
+    "failed maneuver, which is what bang_bang_uniform (the thesis' method without friction estimation, braking too "
+    "late wherever μmax is below its 0.5 guess) gives on nearly every episode. With that baseline as 0 per episode, "
+    "the rare episode it finishes (ratio ≈ 0.98) left the floor as the span: a failing agent scored −49 there.",
 )
 
 
@@ -713,14 +715,14 @@ class MinimumTimeEnv(TaskEnv):
 
     ## Score
 
-    `SCORE` (`envs.task.Score`, for leaderboards): per episode (limit_ratio − m_ref) /
-    max(1 − m_ref, 0.02), m_ref the `bang_bang_uniform` baseline's limit_ratio on the same episode:
-    0 is the thesis' bang-bang method without friction estimation (a uniform μmax = 0.5 guess), 1
-    the oracle's time. limit_ratio is finite in every episode: 0 when the car fails (stops short,
-    runs out of time or misses Vf by more than `success_tolerance`), the lowest any episode can
-    score, so failures rank last. The uniform guess brakes too late wherever μmax lies below 0.5,
-    so on `default` and `test` the reference fails nearly always and the score is the
-    limit_ratio itself; it can exceed 1 slightly (the oracle's ideal force limit has no driving
+    `SCORE` (`envs.task.Score`, for leaderboards): the episode's limit_ratio itself, 0 a failed
+    maneuver (the car stops short, runs out of time or misses Vf by more than `success_tolerance`;
+    finite, the lowest any episode can score, so failures rank last), 1 the oracle's time. The
+    thesis' bang-bang method without friction estimation (`bang_bang_uniform`, a uniform μmax =
+    0.5 guess) brakes too late wherever μmax lies below 0.5 and scores 0 on nearly every episode;
+    taken as the 0 of each episode, the rare episode it finishes (ratio ≈ 0.98) left only the
+    0.02 floor as the span, and an agent failing there scored −49 (measured on the leaderboard's
+    `default` set). The score can exceed 1 slightly (the oracle's ideal force limit has no driving
     resistance to help it brake). Score `scenario="test"` (held out) for generalisation,
     `default` with seeds from 1000 for the in-distribution test set.
 
