@@ -422,7 +422,7 @@ class PreviewSuspensionTask(StagedTask):
         self.streams = rng.seed_states(np.arange(n))
         self.steps = np.zeros(n, dtype=np.int64)
         self.scan = np.zeros((n, config["preview_points"]))
-        self.prev_action = np.zeros((n, 1))
+        self.previous_action = np.zeros((n, 1))
         self.last = SubstepSignals.zeros(n)
         self.episode = Episode.zeros(n)
         buffered = ("body_accel", "heave_accel", "axle_accel", "compression", "compression_rate", "front_tire")
@@ -477,7 +477,7 @@ class PreviewSuspensionTask(StagedTask):
         self.valve_state.effective[index] = self.passive_current
         self.damping[index] = self.passive_twin_damping
         self.steps[index] = 0
-        self.prev_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
+        self.previous_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
         self.last.clear(index)
         self.episode.clear(index)
         if self.features:
@@ -537,7 +537,7 @@ class PreviewSuspensionTask(StagedTask):
             halfcar_step(self.state, f, self.sub_dt)
             for key, buffer in buffers.items():
                 buffer[:, :, k] = getattr(f, key)
-        self.prev_action = action
+        self.previous_action[:] = action
         self.last.hold(buffers)
         tire_dyn = buffers["front_tire"] - tractor.front_tire_load
         return StepRecord(buffers, tire_dyn, np.abs(buffers["compression"]) > tractor.travel, damping)
@@ -615,7 +615,7 @@ class PreviewSuspensionTask(StagedTask):
             deflection_rate=last.compression_rate[index, 0],
             axle_accel=axle_accel,
             speed=self.speed[index],
-            previous_action=self.prev_action[index, 0],
+            previous_action=self.previous_action[index, 0],
             scan_age=self.steps[index] * self.dt - scan_time,
             scan=self.scan[index],
             **features,

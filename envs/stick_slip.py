@@ -209,7 +209,7 @@ RESET_DRAWS = 4 * MAX_MOVES + len(PARAMETER_KEYS) + 1
 class Episode(BatchState):
     """Per-episode state besides the plant's: the last command and the metrics' running sums and peaks."""
 
-    prev_action: np.ndarray = batch_field((1,))  # previous (clipped) action
+    previous_action: np.ndarray = batch_field((1,))  # previous (clipped) action
     square_sum: np.ndarray = batch_field()  # Σ e² of the true error [m²]
     max_error: np.ndarray = batch_field()  # max |e| of the true error [m]
     effort_sum: np.ndarray = batch_field()  # Σ u² of the actuator force [N²]
@@ -326,7 +326,7 @@ class StickSlipTask(StagedTask):
         for k in range(self.n_substeps):
             t = self.steps * self.dt + k * sub_dt
             self._plant_step(force - self._disturbance(t, noise), sub_dt)
-        self.episode.prev_action = action
+        self.episode.previous_action[:] = action
         return self._measure(slice(None), (self.steps + 1) * self.dt, force, noisy=True)
 
     def _measure(self, index: Any, t: np.ndarray, force: np.ndarray, noisy: bool) -> StepRecord:
@@ -359,7 +359,7 @@ class StickSlipTask(StagedTask):
             reference_velocity=record.v_ref,
             reference_accel=record.a_ref,
             velocity=velocity,
-            previous_action=self.episode.prev_action[index],
+            previous_action=self.episode.previous_action[index],
         )
 
     def accumulate(self, record: StepRecord) -> None:
@@ -410,7 +410,7 @@ class StickSlipTask(StagedTask):
             "reference": x_ref,
             "error_um": (x_ref - self.state.position) * 1e6,
             "velocity": self.state.velocity.copy(),
-            "force": self.episode.prev_action[:, 0] * self.force_limit,
+            "force": self.episode.previous_action[:, 0] * self.force_limit,
         }
 
     def render_frame(self, i: int) -> np.ndarray:

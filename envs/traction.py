@@ -282,11 +282,11 @@ class SpeedWindow(BatchState):
 
 @dataclass
 class Episode(BatchState):
-    """Per-episode state besides the car's: start speed, the last command and the metrics' sums
+    """Per-episode state besides the car's: start speed, the previous command and the metrics' sums
     (per wheel position: front, rear)."""
 
     speed0: np.ndarray = batch_field()
-    last_action: np.ndarray = batch_field(("axles",))
+    previous_action: np.ndarray = batch_field(("axles",))
     sum_force: np.ndarray = batch_field((2,))
     sum_capacity: np.ndarray = batch_field((2,))
     peak_slip: np.ndarray = batch_field((2,))
@@ -402,8 +402,8 @@ class TractionTask(LongitudinalCar, StagedTask):
         if self.config["speed_window"] is not None:
             self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, *self.window)
         if self.config["action_rate_weight"]:
-            self.action_change = np.add.reduce(np.square(action - self.episode.last_action), axis=1)
-        self.episode.last_action = action
+            self.action_change = np.add.reduce(np.square(action - self.episode.previous_action), axis=1)
+        self.episode.previous_action[:] = action
         self.slip_peak = record.slip_peak[:, self.driven_columns]
         return record
 
@@ -443,7 +443,7 @@ class TractionTask(LongitudinalCar, StagedTask):
             wheel_speed=wheel,
             accel=accel,
             slip=slip_ratio(wheel, speed[:, None]),
-            previous_action=self.episode.last_action[index],
+            previous_action=self.episode.previous_action[index],
         )
 
     # ---------------------------------------------------------------- metrics

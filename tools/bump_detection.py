@@ -43,7 +43,7 @@ def detection_run(
     )
     task = env.unwrapped.task
     env.reset(seed=seed)
-    command = np.full((episodes, 1), task.prev_action[0, 0])
+    command = np.full((episodes, 1), task.previous_action[0, 0])
     centers = 0.5 * (task.bump_start + task.bump_end)  # −inf for absent bumps
     near, far = task.distances[1], task.distances[-2]
     correct = total = 0
