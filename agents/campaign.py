@@ -113,11 +113,16 @@ def is_finished(trial: Trial, out: Path) -> bool:
     return bool(record and record.get("status") == "finished" and record.get("spec") == trial.spec())
 
 
-def write_yaml(path: Path, data: dict[str, Any]) -> None:
+def write_text(path: Path, text: str) -> None:
+    """`text` into `path` atomically (temp file + rename), creating its folder."""
     from agents.sb3 import atomic_write
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda p: Path(p).write_text(yaml.safe_dump(data, sort_keys=False)))
+    atomic_write(path, lambda p: Path(p).write_text(text))
+
+
+def write_yaml(path: Path, data: dict[str, Any]) -> None:
+    write_text(path, yaml.safe_dump(data, sort_keys=False))
 
 
 def train_argv(trial: Trial, out: Path) -> list[str]:
@@ -144,11 +149,7 @@ def run_trial(trial: Trial, out: Path) -> dict[str, Any]:
     """Train (or resume) one trial with train.py's main; its record (finished or failed)."""
     import train
 
-    for key, value in WORKER_ENV.items():
-        os.environ[key] = value
-    import torch
-
-    torch.set_num_threads(1)
+    torch_threads()
     argv = train_argv(trial, out)
     if trial.run_dir(out).exists() and "--resume" not in argv:  # a folder without a checkpoint: start over
         import shutil
@@ -265,7 +266,7 @@ def run_trials(trials: list[Trial], out: Path, cpus_per_trial: float, max_concur
     )
     tuner.fit()
     for trial in trials:  # a worker killed mid-trial leaves no record: say so, the rerun resumes it
-        if read_record(trial.record_path(out)) is None or not trial.record_path(out).is_file():
+        if read_record(trial.record_path(out)) is None:
             print(f"trial {trial.name} did not finish (its worker stopped); rerun to resume it", file=sys.stderr)
 
 
@@ -340,7 +341,6 @@ def is_scored(item: Scoring, out: Path) -> bool:
 
 def score_one(item: Scoring, out: Path) -> dict[str, Any]:
     """Run one controller on its test set's episodes (evaluate.py's code path) and save the result."""
-    from agents.sb3 import atomic_write
     from agents.scoreboard import baseline_spec, run_scoreboard
 
     torch_threads()
@@ -367,8 +367,7 @@ def score_one(item: Scoring, out: Path) -> dict[str, Any]:
         "metrics": {name: np.asarray(values, dtype=float).tolist() for name, values in result.result.metrics.items()},
         "env_overrides": {k: repr(v) for k, v in result.env_overrides.items()},
     }
-    item.path(out).parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(item.path(out), lambda p: Path(p).write_text(json.dumps(saved, allow_nan=True)))
+    write_text(item.path(out), json.dumps(saved, allow_nan=True))
     return saved
 
 

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.campaign import env_score, read_record, scorings_of, stem, trials_of
+from agents.campaign import env_score, read_record, scorings_of, stem, trials_of, write_text
 from agents.statistics import bootstrap_interval, improvement_interval
 from agents.suite import Suite
 
@@ -101,7 +101,7 @@ def write_scores_csv(entries: list[Entry], path: Path) -> None:
                     [entry.env_id, entry.test_set, entry.controller, "" if training_seed is None else training_seed]
                     + [e, entry.seed + e, *values, entry.returns[r, e], score]
                 )
-    _atomic_text(path, buffer.getvalue())
+    write_text(path, buffer.getvalue())
 
 
 def aggregate_rows(entries: list[Entry]) -> list[dict[str, Any]]:
@@ -141,14 +141,7 @@ def write_aggregate_csv(rows: list[dict[str, Any]], path: Path) -> None:
     writer = csv.DictWriter(buffer, columns, restval="")
     writer.writeheader()
     writer.writerows(rows)
-    _atomic_text(path, buffer.getvalue())
-
-
-def _atomic_text(path: Path, text: str) -> None:
-    from agents.sb3 import atomic_write
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, lambda p: Path(p).write_text(text))
+    write_text(path, buffer.getvalue())
 
 
 def _interval(row: dict[str, Any], key: str) -> str:
@@ -331,7 +324,7 @@ def write_report(suite: Suite, out: Path, plots: bool = True) -> list[Path]:
     rows = aggregate_rows(entries)
     write_scores_csv(entries, out / "scores.csv")
     write_aggregate_csv(rows, out / "aggregate.csv")
-    _atomic_text(out / "leaderboard.md", markdown(suite, entries, rows, out))
+    write_text(out / "leaderboard.md", markdown(suite, entries, rows, out))
     written = [out / "scores.csv", out / "aggregate.csv", out / "leaderboard.md"]
     if plots:
         written += plot(suite, entries, rows, out)

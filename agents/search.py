@@ -49,7 +49,7 @@ def space(algo: str) -> dict[str, Any]:
 
 def entry_with(base: dict[str, Any], sample: dict[str, Any]) -> dict[str, Any]:
     """The env's hyperparameter entry with a sample's values (net_arch and log_std_init into policy_kwargs)."""
-    entry = {k: v for k, v in base.items()}
+    entry = dict(base)
     values = dict(sample)
     policy = f"dict(net_arch={values.pop('net_arch')}, log_std_init={values.pop('log_std_init'):.3f})"
     entry.update({k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in values.items()})

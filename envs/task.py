@@ -151,6 +151,11 @@ class Block:
         return "1" if self.scale == 1.0 else f"/ {self.scale:g}" if isinstance(self.scale, float) else f"/ {self.scale}"
 
 
+def _symbols(blocks: tuple[Block, ...]) -> set[str]:
+    """The symbolic widths and scales of `blocks` (what `resolve` needs values for)."""
+    return {b.width for b in blocks if isinstance(b.width, str)} | {b.scale for b in blocks if isinstance(b.scale, str)}
+
+
 class ObservationLayout:
     """An observation as an ordered list of blocks (see the module docstring).
 
@@ -174,9 +179,7 @@ class ObservationLayout:
         names = [block.name for block in blocks]
         if len(set(names)) != len(names):
             raise ValueError(f"observation blocks must have distinct names: {names}")
-        symbols = {b.width for b in blocks if isinstance(b.width, str)} | {
-            b.scale for b in blocks if isinstance(b.scale, str)
-        }
+        symbols = _symbols(blocks)
         if not symbols <= set(self.sizes):
             raise ValueError(f"observation layout: {sorted(symbols - set(self.sizes))} are not declared in sizes")
         self._slices: dict[str, slice] = {}
@@ -194,10 +197,7 @@ class ObservationLayout:
 
     def resolve(self, **values: float) -> "ObservationLayout":
         """The layout with symbolic widths and scales replaced by `values` (e.g. A=2)."""
-        missing = {b.width for b in self.blocks if isinstance(b.width, str)} | {
-            b.scale for b in self.blocks if isinstance(b.scale, str)
-        }
-        missing -= set(values)
+        missing = _symbols(self.blocks) - set(values)
         if missing:
             raise ValueError(f"observation layout needs values for {sorted(missing)}")
 
