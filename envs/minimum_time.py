@@ -121,6 +121,9 @@ def default_config() -> dict[str, Any]:
         "success_tolerance": 0.3,
         "speed_noise_std": 0.0,
         "accel_noise_std": 0.0,
+        "reward_shaping": "none",
+        "shaping_time_weight": 1.0,
+        "shaping_brake_weight": 1.0,
         **ACTION_DEFAULTS,
     }
 
@@ -222,6 +225,9 @@ VALIDATORS = {
     "success_tolerance": number(0.0, 10.0),
     "speed_noise_std": number(0.0, 10.0),
     "accel_noise_std": number(0.0, 10.0),
+    "reward_shaping": choice(("none", "oracle")),
+    "shaping_time_weight": number(0.0, 1e3),
+    "shaping_brake_weight": number(0.0, 1e3),
     **ACTION_VALIDATORS,
 }
 
@@ -251,6 +257,8 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
 class Episodes(BatchState):
     """Episode specifications, one per row: the targets, the true road and the prior map (rows
     x_start, x_end, μmax of K true and Kp prior segments; μmax elsewhere) and the oracle's times.
+    With reward_shaping="oracle" also the oracle's time t*(X) and the true braking-limit curve V_lim(X)
+    on its grid (G points from 0 to Xf; a single unused 0 otherwise, so the default costs no memory).
     Drawn ahead of use in pools; the task's `episode` holds each row's current one."""
 
     x_final: np.ndarray = batch_field(fill=1.0)
@@ -262,13 +270,16 @@ class Episodes(BatchState):
     prior_default: np.ndarray = batch_field(fill=1.0)
     oracle_t_final: np.ndarray = batch_field(fill=1.0)
     oracle_t_switch: np.ndarray = batch_field(fill=1.0)
+    oracle_time: np.ndarray = batch_field(("grid",))
+    oracle_limit: np.ndarray = batch_field(("grid",))
 
 
 @dataclass
 class Progress(BatchState):
     """Per-episode state besides the car's: the last command, the slip loop's integrator
     (action_mode="slip_target"), the finish-line crossing (time and speed, NaN but on the step that
-    crosses) and the peak speed so far with its time (t_switch)."""
+    crosses), the peak speed so far with its time (t_switch) and the shaping potential Φ of the
+    current state (reward_shaping="oracle")."""
 
     previous_action: np.ndarray = batch_field(("axles",))
     slip_integral: np.ndarray = batch_field(("axles",))
@@ -276,6 +287,7 @@ class Progress(BatchState):
     v_cross: np.ndarray = batch_field(fill=np.nan)
     v_peak: np.ndarray = batch_field()
     t_peak: np.ndarray = batch_field()
+    potential: np.ndarray = batch_field()
 
 
 @dataclass
@@ -324,7 +336,10 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         check_memory("MinimumTime-v0", ("x_final", "friction_map", "prior_map"), row_bytes, n)
         top = max(config["v_initial"][1], config["v_final"][1], self.estimation.speed_hold)
         self.check_drivable("MinimumTime-v0", np.linspace(0.5, top, 12), "v_initial, v_final, the estimation run")
-        self.episode = Episodes.zeros(n, true=self.n_true, prior=self.n_prior)
+        self.shaping = config["reward_shaping"] != "none"
+        self.episode = Episodes.zeros(
+            n, true=self.n_true, prior=self.n_prior, grid=self.oracle_points if self.shaping else 1
+        )
         self.road = road_from_segments(self.episode.true_segments, self.episode.true_default, self.lambda_p0)
         self.max_steps = np.ones(n, dtype=np.int64)  # per row: the time limit depends on the oracle
         self.episode_streams = rng.seed_states(np.arange(n))
@@ -412,6 +427,8 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
             v_initial = np.where(plan.feasible, v_initial, 0.9 * self._limit_at_start(road, x_final, v_final))
             plan = bang_bang_plan(road, self.car, np.zeros(m), v_initial, x_final, v_final, n_points=self.oracle_points)
         prior_segments, prior_default = self._prior(segments, true_default, x_final, u[:, 8])
+        # The shaping potential's curves, kept per episode so a step only interpolates them.
+        curves = (plan.t_path, plan.v_limit) if self.shaping else (np.zeros((m, 1)), np.zeros((m, 1)))
         return Episodes(
             x_final=x_final,
             v_initial=v_initial,
@@ -422,6 +439,8 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
             prior_default=prior_default,
             oracle_t_final=plan.t_final,
             oracle_t_switch=plan.t_switch,
+            oracle_time=curves[0],
+            oracle_limit=curves[1],
         )
 
     def _limit_at_start(self, road: Any, x_final: np.ndarray, v_final: np.ndarray) -> np.ndarray:
@@ -511,6 +530,8 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         self.steps[index] = 0
         self.progress.clear(index)
         self.progress.v_peak[index] = episode.v_initial[index]
+        if self.shaping:
+            self.progress.potential[index] = np.add(*self.potential(index))
         self.observe(index, None)
 
     # ---------------------------------------------------------------- step stages
@@ -535,8 +556,36 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
             v_cross=np.where(crossed, v_prev + fraction * (v_new - v_prev), np.nan),
         )
 
+    def potential(self, index: Any = slice(None)) -> tuple[np.ndarray, np.ndarray]:
+        """The shaping potential Φ = Φ_time + Φ_brake of rows `index` in their current state, in s
+        (reward_shaping="oracle"; see the env's Rewards section). Reads the true map through the
+        oracle's curves: reward only, never the observation.
+
+        Φ_time = −shaping_time_weight·(t*(Xf) − t*(X)), the oracle's time still to go from X; Φ_brake =
+        −shaping_brake_weight·speed_weight·(√(Vf² + max(0, V² − V_lim(X)²)) − Vf), the speed error at
+        the line of full braking from (X, V) on the true map when the excess of V² over the curve is kept."""
+        episode = self.episode
+        position = self.state.position[index]
+        speed = self.state.speed[index]
+        times, limits = episode.oracle_time[index], episode.oracle_limit[index]
+        # Linear interpolation on the row's uniform grid 0..Xf (clamped at its ends).
+        last = self.oracle_points - 1
+        k = np.clip(position / episode.x_final[index] * last, 0.0, last)
+        low = np.minimum(k.astype(np.int64), last - 1)
+        w = k - low
+        rows = np.arange(len(position))
+        t_here = (1.0 - w) * times[rows, low] + w * times[rows, low + 1]
+        v_limit = (1.0 - w) * limits[rows, low] + w * limits[rows, low + 1]
+        time_part = -self.config["shaping_time_weight"] * (times[:, -1] - t_here)
+        v_final = episode.v_final[index]
+        excess = np.maximum(speed * speed - v_limit * v_limit, 0.0)
+        arrival_error = np.sqrt(v_final * v_final + excess) - v_final
+        brake_part = -self.config["shaping_brake_weight"] * self.config["speed_weight"] * arrival_error
+        return time_part, brake_part
+
     def reward_terms(self, action: np.ndarray, record: PeriodRecord) -> dict[str, np.ndarray]:
-        """−dt (the part before the line on the finishing step); the terminal penalty at the end."""
+        """−dt (the part before the line on the finishing step); the terminal penalty at the end;
+        with reward_shaping="oracle" the shaping Φ(s') − Φ(s), Φ(s') = 0 on the step that ends."""
         crossed, stalled = record.crossed, record.stalled
         ended = crossed | stalled | (self.steps >= self.max_steps)  # terminated or truncated
         v_final = self.episode.v_final
@@ -548,7 +597,14 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
             - self.config["distance_weight"] * distance_left,
             0.0,
         )
-        return {"reward_time": -np.where(crossed, record.fraction, 1.0) * self.dt, "reward_terminal": terminal}
+        terms = {"reward_time": -np.where(crossed, record.fraction, 1.0) * self.dt, "reward_terminal": terminal}
+        if self.shaping:
+            # The episode's end is absorbing with potential 0 (Ng et al.'s condition), so the episode's
+            # shaping sums to −Φ(s0) whatever the policy does: the returns shift by a constant per episode.
+            following = np.where(ended, 0.0, np.add(*self.potential()))
+            terms["reward_shaping"] = following - self.progress.potential
+            self.progress.potential = following
+        return terms
 
     def terminated(self, record: PeriodRecord) -> np.ndarray:
         return record.crossed | record.stalled
@@ -704,6 +760,32 @@ class MinimumTimeEnv(TaskEnv):
     0.3 m/s costs as much as 0.3 s) − `distance_weight`·(distance still to go) (1 s per m); a
     car that stops short is charged `speed_weight`·Vf plus the distance.
 
+    With `reward_shaping="oracle"` a third term `info["reward_shaping"]` = Φ(s') − Φ(s) is added:
+    potential-based shaping (Ng, Harada & Russell 1999) with γ = 1 in the shaping term, Φ in seconds
+    from the *true* map (the oracle's curves, kept per episode on its 1 cm grid; reward only: the
+    observation, the other terms and the metrics do not change):
+
+        Φ(X, V) = −w_t·(t*(Xf) − t*(X)) − w_b·speed_weight·(√(Vf² + max(0, V² − V_lim(X)²)) − Vf)
+
+    with w_t = `shaping_time_weight`, w_b = `shaping_brake_weight`, t*(X) the oracle's time at X
+    (traction arc, then braking arc) and V_lim(X) the true braking-limit curve. The time part
+    makes the time reward per step −dt + t*(X') − t*(X): about 0 at the oracle's pace, negative
+    when slower; being ahead of it takes a speed above the curve. The braking part is the speed
+    error at the line of full braking from (X, V) when the excess of V² over the curve is kept
+    (exactly so for a deceleration that does not depend on speed; driving resistance sheds a
+    little more): with w_b = 1 it is the share of the terminal speed penalty that has already
+    become certain, charged on the step the car passes the curve rather than at the line (at the
+    line V_lim = Vf, so it is `speed_weight`·(V − Vf) for an overspeed). The step that ends the
+    episode (terminated or truncated) takes Φ(s') = 0, so an episode's shaping sums to −Φ(s0) =
+    w_t·`oracle_t_final` whatever the policy does (a start lies on or below the curve): every
+    return moves by the same constant per episode, and with γ = 1 the optimal policy is
+    unchanged. Under the configs' γ = 0.999 it is near-invariant: the shaping differs from the
+    invariant γΦ(s') − Φ(s) by the reward (1 − γ)Φ(s'), 0.1 % of Φ per step, ≤ 0 and rising
+    toward the line and below the curve, i.e. pushing the way the objective does, but not
+    zero. The oracle is a point mass; a real car's axles meet a patch edge about a metre before
+    or after its CG, so `bang_bang_true_map`, which finishes, is charged up to 0.4 s for a while
+    around a patch (`tab6`) and refunded once past it; on a uniform road it is charged < 0.03 s.
+
     ## Starting State
 
     X = 0 at speed V0, wheels rolling freely, motor torque 0. Per episode (all from the env's
@@ -765,6 +847,8 @@ class MinimumTimeEnv(TaskEnv):
     | `speed_weight`, `distance_weight` | 1.0, 1.0 | terminal penalty in s per m/s and s per m | [0, 1000] |
     | `success_tolerance` | 0.3 | m/s | [0, 10] |
     | `speed_noise_std`, `accel_noise_std` | 0, 0 | sensor noise (also in the estimation run) | [0, 10] |
+    | `reward_shaping` | `"none"` | `"none"` (the reward of −dt and the terminal penalty only) or `"oracle"` (adds the potential-based shaping `info["reward_shaping"]` from the oracle's time and the true braking-limit curve; see Rewards) | the listed values |
+    | `shaping_time_weight`, `shaping_brake_weight` | 1.0, 1.0 | weights w_t of Φ's time part (1: the oracle's pace earns 0) and w_b of its braking part (1: the share of the terminal speed penalty already certain), in `"oracle"` shaping | [0, 1000]; [0, 1000] |
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (motor torque / T_max per driven axle) or `"slip_target"` (slip ratio λ* = a·`slip_target_max` per driven axle, negative brakes, tracked by the env's inner SRC loop on the measured speeds; see Action Space) | the listed values |
     | `slip_target_max` | 0.4 | λ* at a = ±1 in `slip_target` mode (covers the library's peak slips 0.015–0.40 and braking) | (0, 0.9) |
     | `slip_control_natural_frequency` | 15.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the `src` baseline's) | [1, 100] |

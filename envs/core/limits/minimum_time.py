@@ -36,6 +36,12 @@ class BangBangPlan:
     v_switch: np.ndarray  # speed at the switch [m/s]
     t_final: np.ndarray  # arrival time at x_final [s]
     feasible: np.ndarray  # False where the start already lies above the braking-limit curve
+    # On the plan's grid (N, G), x_initial to x_final: the maneuver's time at each point (traction arc
+    # before the switch, braking arc after) and the braking-limit curve V_lim(X). Kept because they cost
+    # nothing more (the integration makes them), so a caller needing the time along the optimum (a
+    # reward potential) does not integrate twice.
+    t_path: np.ndarray
+    v_limit: np.ndarray
 
 
 def _grid(
@@ -152,12 +158,16 @@ def bang_bang_plan(
         return values[rows, k - 1] + w * (values[rows, k] - values[rows, k - 1])
 
     t_switch = lerp(t_traction)
+    x_switch = lerp(positions)
+    t_final = t_switch + lerp(t_to_go)
     return BangBangPlan(
         t_switch=t_switch,
-        x_switch=lerp(positions),
+        x_switch=x_switch,
         v_switch=lerp(v_traction),
-        t_final=t_switch + lerp(t_to_go),
+        t_final=t_final,
         feasible=feasible,
+        t_path=np.where(positions <= x_switch[:, None], t_traction, t_final[:, None] - t_to_go),
+        v_limit=v_limit,
     )
 
 
