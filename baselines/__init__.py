@@ -94,21 +94,27 @@ def _baseline_class(env_id: str, name: str) -> type:
     return table[name]
 
 
-#: The action mode every baseline acts in (envs.car: Traction-v0's and MinimumTime-v0's `action_mode`).
-NATIVE_ACTION_MODE = "torque"
+#: The action mode the baselines act in per env with an `action_mode` keyword, and what it commands: the
+#: longitudinal envs' motor torques (envs.car), PreviewSuspension-v0's valve current.
+NATIVE_ACTION_MODES: dict[str, tuple[str, str]] = {
+    "chassis/Traction-v0": ("torque", "motor torques"),
+    "chassis/MinimumTime-v0": ("torque", "motor torques"),
+    "chassis/PreviewSuspension-v0": ("current", "valve currents"),
+}
 
 
 def make_baseline(env_id: str, name: str, vector_env: Any) -> Controller:
     """Build baseline `name` for `env_id`; ValueError naming the choices if unknown, or if the env
-    was built in another action mode than the motor torques the baselines command."""
+    was built in another action mode than the one the baselines command (`NATIVE_ACTION_MODES`)."""
     cls = _baseline_class(env_id, name)
     config = getattr(getattr(vector_env, "unwrapped", vector_env), "config", None) or {}
-    mode = config.get("action_mode", NATIVE_ACTION_MODE)
-    if mode != NATIVE_ACTION_MODE:
-        raise ValueError(
-            f"baseline {name!r} acts on motor torques: build the env with action_mode={NATIVE_ACTION_MODE!r} "
-            f"(this {env_id} has action_mode={mode!r})"
-        )
+    if env_id in NATIVE_ACTION_MODES and "action_mode" in config:
+        native, acts_on = NATIVE_ACTION_MODES[env_id]
+        if config["action_mode"] != native:
+            raise ValueError(
+                f"baseline {name!r} acts on {acts_on}: build the env with action_mode={native!r} "
+                f"(this {env_id} has action_mode={config['action_mode']!r})"
+            )
     return cls(vector_env)
 
 
@@ -118,13 +124,19 @@ def baseline_env_overrides(env_id: str, name: str) -> dict[str, Any]:
 
 
 def baseline_env_requires(env_id: str, name: str) -> dict[str, Any]:
-    """Env keywords baseline `name` must run with whatever the scoring env sets: the torque action
-    mode where the env has an `action_mode` keyword. A scoreboard applies them only where its
-    keywords set another value (`agents.scoreboard.run_scoreboard`), so a default one is unchanged."""
+    """Env keywords baseline `name` must run with whatever the scoring env sets: the native action
+    mode (`NATIVE_ACTION_MODES`) where the env has an `action_mode` keyword. A scoreboard applies them
+    only where its keywords set another value (`agents.scoreboard.run_scoreboard`), so a default one is
+    unchanged. ValueError for an env with an `action_mode` keyword but no native mode listed: a
+    baseline would otherwise run in whatever mode the scoring keywords set."""
     _baseline_class(env_id, name)
     from envs import ENVIRONMENTS
 
     if env_id not in ENVIRONMENTS:
         return {}
     module = importlib.import_module(ENVIRONMENTS[env_id][0].split(":")[0])
-    return {"action_mode": NATIVE_ACTION_MODE} if "action_mode" in module.VALIDATORS else {}
+    if "action_mode" not in module.VALIDATORS:
+        return {}
+    if env_id not in NATIVE_ACTION_MODES:
+        raise ValueError(f"{env_id} has an action_mode keyword but no native baseline mode in NATIVE_ACTION_MODES")
+    return {"action_mode": NATIVE_ACTION_MODES[env_id][0]}

@@ -58,13 +58,14 @@ from typing import Any
 
 import numpy as np
 
-from baselines.suspension import _DampingController, damping_for_force
+from baselines.suspension import _DampingController
 from envs.core.control.linear import KalmanObserver, kalman_gain, lq_gain, zero_order_hold
 from envs.core.plants.halfcar import (
     TractorParams,
     ValveState,
     command_for_damping,
     current_for_damping,
+    damping_for_force,
     damping_from_current,
     gas_spring,
     linear_matrices,

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from envs.core.control.filters import LeakyIntegrator
-from envs.core.plants.halfcar import command_for_damping
+from envs.core.plants.halfcar import command_for_damping, damping_for_force
 from envs.core.roads.sensing import ROUGHNESS_LENGTH, BumpDetector, RoughnessIndex
 
 
@@ -295,14 +295,6 @@ def hook_damping(
     ground = damping_for_force(axle_velocity, rate)
     damping = gain * (sky_weight * sky + (1.0 - sky_weight) * ground)
     return np.clip(damping, valve.damping_min, valve.damping_max)
-
-
-def damping_for_force(force: np.ndarray, rate: np.ndarray) -> np.ndarray:
-    """The damping c ≥ 0 [N s/m] whose body force c ṡ is the wanted `force` where a semi-active damper can give
-    it (force · ṡ > 0), else 0: it only dissipates. The hooks' laws and the clipped optimal (`lq_preview`) ask
-    this of the wanted force before clipping c to the valve's range."""
-    moving = rate != 0.0
-    return np.where(moving, np.maximum(force / np.where(moving, rate, 1.0), 0.0), 0.0)
 
 
 class _BodyVelocityController(_DampingController):

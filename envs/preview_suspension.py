@@ -26,6 +26,7 @@ from envs.core.plants.halfcar import (
     command_for_damping,
     current_for_damping,
     current_from_command,
+    damping_for_force,
     damping_from_current,
     explicit_step_limits,
     gas_spring,
@@ -83,6 +84,21 @@ METRICS = (
     "passive_rms_tire_force_dyn",
     "max_damper_power",
 )
+#: What an action a ∈ [−1, 1] commands (keyword `action_mode`): "current", the valve current (the default
+#: and the baselines' mode), or "damping_force", the damper's force on the body F* = a · `damping_force_max`,
+#: which the env turns into a valve command through the semi-active baselines' conversion.
+ACTION_MODES = ("current", "damping_force")
+#: Default `damping_force_max` [N]: c_max (3e4 N s/m) at the deflection rate's observation scale (0.5 m/s).
+#: It covers the largest force skyhook asks for, c_sky |v_b|, on every scenario (32 episodes from seed
+#: 1000: 2.4 kN on `default`, 11.9 kN on `test`, 13.7 kN on `field`), so the skyhook force is never cut,
+#: and it is about the 99th percentile of the most the valve can give on `test`, c_max |ṡ| (14 kN).
+DAMPING_FORCE_MAX = 1.5e4
+#: Upper end of `damping_force_max` [N]: the largest `damping_max` (2e5 N s/m) at the observation's
+#: deflection-rate bound (2.5 m/s); no damper of the keyword ranges gives more.
+DAMPING_FORCE_LIMIT = 5e5
+#: The keywords that set what an action means: an agent is scored on an env built with the values it
+#: was trained with (`envs.observation_keywords` reads them).
+ACTION_KEYWORDS = ("action_mode", "damping_force_max")
 #: Memory of a sub-env's road per grid point [bytes]: the heights, and at reset the phases,
 #: amplitudes, complex spectrum and inverse FFT that draw them (≈ 6 float64 arrays).
 ROAD_BYTES_PER_POINT = 6 * 8
@@ -178,6 +194,8 @@ def default_config() -> dict[str, Any]:
         "travel_weight": 0.1,
         "endstop_weight": 1.0,
         "reward_relative_to_passive": False,
+        "action_mode": "current",
+        "damping_force_max": DAMPING_FORCE_MAX,
         "policy_frequency": 50,
         "simulation_frequency": 1000,
     }
@@ -247,6 +265,8 @@ VALIDATORS = {
     "travel_weight": number(0.0, 100.0),
     "endstop_weight": number(0.0, 100.0),
     "reward_relative_to_passive": choice((False, True)),
+    "action_mode": choice(ACTION_MODES),
+    "damping_force_max": number(0.0, DAMPING_FORCE_LIMIT, low_open=True),  # a force [N] the damper can give
     "policy_frequency": number(10, 1000, integer=True),  # a valve command every 0.1 s … 1 ms
     "simulation_frequency": number(100, 20000, integer=True),
 }
@@ -450,6 +470,9 @@ class PreviewSuspensionTask(StagedTask):
         self.single_action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.single_observation_space = self.observation_layout.space()
         self.primary_metric = SCORE.primary
+        self.force_mode = config["action_mode"] == "damping_force"
+        self.damping_force_max = config["damping_force_max"]
+        self.rate_column = self.observation_layout.slice("deflection_rate").start
         self.passive_current = float(current_for_damping(np.array(self.tractor_params.passive_damping), self.valve))
         # The twin's damping is what the valve gives at the passive current (equal to
         # passive_damping up to rounding): a controller commanding it matches the twin exactly.
@@ -479,7 +502,10 @@ class PreviewSuspensionTask(StagedTask):
         self.valve_state.effective[index] = self.passive_current
         self.damping[index] = self.passive_twin_damping
         self.steps[index] = 0
-        self.previous_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
+        if self.force_mode:  # at rest the damper gives no force, whatever its damping
+            self.previous_action[index] = 0.0
+        else:
+            self.previous_action[index] = command_for_damping(np.array(self.tractor_params.passive_damping), self.valve)
         self.last.clear(index)
         self.episode.clear(index)
         if self.features:
@@ -512,9 +538,11 @@ class PreviewSuspensionTask(StagedTask):
         return self.start + self.speed[index] * t
 
     def advance(self, action: np.ndarray) -> StepRecord:
-        """Valve command → damping over the substeps; both tractors over the road under their axles."""
+        """Valve command (the action, or the force mode's conversion) → damping over the substeps; both
+        tractors over the road under their axles."""
         tractor, k_sub = self.tractor_params, self.n_substeps
-        current = current_from_command(action[:, 0], self.valve)
+        command = self.command_for_force(action[:, 0]) if self.force_mode else action[:, 0]
+        current = current_from_command(command, self.valve)
         damping = valve_response(self.valve_state, current, self.valve, self.sub_dt, k_sub)
         # Road under both axles for every substep in one lookup: (N, 2, K) flattened.
         times = self.steps[:, None] * self.dt + self.sub_dt * np.arange(k_sub)
@@ -543,6 +571,18 @@ class PreviewSuspensionTask(StagedTask):
         self.last.hold(buffers)
         tire_dyn = buffers["front_tire"] - tractor.front_tire_load
         return StepRecord(buffers, tire_dyn, np.abs(buffers["compression"]) > tractor.travel, damping)
+
+    def command_for_force(self, action: np.ndarray) -> np.ndarray:
+        """The valve command for the damper force F* = a · damping_force_max on the body (up +, c ṡ) at the
+        measured deflection rate ṡ, read from the current observation as a baseline decodes it (float32
+        rounding and clipping included): what the policy saw is what the conversion uses. c* = F*/ṡ
+        where the damper can give it, else 0 (`damping_for_force`), clipped to [c_min, c_max] (a force
+        it cannot give → the nearest it can: c_min for the wrong sign, c_max for too much), then the
+        inverse valve map: the semi-active baselines' conversion, so the valve's lag and hysteresis
+        stay the plant's."""
+        rate = np.asarray(self.obs[:, self.rate_column], dtype=np.float64) * DEFLECTION_RATE_SCALE
+        damping = damping_for_force(action * self.damping_force_max, rate)
+        return command_for_damping(np.clip(damping, self.valve.damping_min, self.valve.damping_max), self.valve)
 
     def costs(self, record: StepRecord, column: int) -> dict[str, np.ndarray]:
         """The weighted costs (≥ 0) of one column (0: controlled tractor, 1: passive twin), by
@@ -723,7 +763,8 @@ class PreviewSuspensionEnv(TaskEnv):
 
     Semi-active damping of an agricultural tractor's hydro-pneumatic front axle with LiDAR
     road preview (Lee-thesis, docs/design.md#previewsuspension-v0). The tractor drives at constant speed over a
-    random road; the agent sets the front damper's proportional valve each control step.
+    random road; the agent sets the front damper's proportional valve each control step (or, with
+    `action_mode="damping_force"`, the damper force the env asks the valve for).
     The thesis schedules the damping on a LiDAR road-roughness index and softens it ahead
     of detected bumps (the `roughness`, `bump_preview` and `preview_semi_active`
     baselines); `skyhook` is the classic semi-active reference.
@@ -742,10 +783,24 @@ class PreviewSuspensionEnv(TaskEnv):
 
     ## Action Space
 
-    `Box(-1, 1, (1,), float32)`: the valve current, −1 → 0 A, +1 → 1.5 A. Below the 575 mA
-    threshold (action < −0.23) the valve is fully open (c_min); above it c rises linearly
-    to c_max. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
+    `Box(-1, 1, (1,), float32)`. In the default `action_mode="current"`: the valve current, −1 → 0 A,
+    +1 → 1.5 A. Below the 575 mA threshold (action < −0.23) the valve is fully open (c_min); above it
+    c rises linearly to c_max. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
     `envs.core.plants.halfcar.command_for_damping` gives the action for a wanted c.
+
+    `action_mode="damping_force"` (like highway-env's action types: the abstraction a control engineer
+    gives a learner): a ∈ [−1, 1] commands the damper's force on the body F* = a·`damping_force_max`
+    (up positive, the axle gets −F*; the damper gives c·ṡ, ṡ the deflection rate, compression
+    positive). The env converts it each control step as the semi-active baselines do: c* = F*/ṡ
+    where the damper can give it (F*·ṡ > 0), else 0 (`envs.core.plants.halfcar.damping_for_force`),
+    clipped to [c_min, c_max], so a force it cannot give becomes the nearest it can (c_min for the
+    wrong sign or ṡ = 0, c_max for too much), then `command_for_damping` gives the valve command;
+    the valve's lag and hysteresis stay the plant's. ṡ is the measured deflection rate exactly as
+    the observation's `deflection_rate` shows it (float32 rounding and the ±2.5 m/s clip
+    included), what a baseline reads. Commanding skyhook's force −c_sky·v_b / `damping_force_max`
+    reproduces the `skyhook` baseline's episode (tests/test_suspension_action_mode.py).
+    `previous_action` is then the previous force command a (0 at reset: at rest the damper gives no
+    force). The baselines act on valve currents and refuse an env in this mode.
 
     ## Observation Space
 
@@ -847,6 +902,8 @@ class PreviewSuspensionEnv(TaskEnv):
     | `damping_min`, `damping_max` | 5e3, 3e4 | valve damping range [N s/m] | [0, 1e5], [1e3, 2e5], min < max |
     | `comfort_weight`, `holding_weight`, `travel_weight`, `endstop_weight` | 1, 1, 0.1, 1 | reward weights | [0, 100] |
     | `reward_relative_to_passive` | False | each reward term as the passive twin's cost minus the tractor's, over the twin's running mean comfort cost (see Rewards) | `False`, `True` |
+    | `action_mode` | `"current"` | what an action commands: `"current"` (the valve current) or `"damping_force"` (the damper's force on the body F* = a·`damping_force_max`, turned into a valve command at the measured deflection rate; see Action Space) | the listed values |
+    | `damping_force_max` | 1.5e4 | F* at a = ±1 in `damping_force` mode [N] (c_max × 0.5 m/s: covers the largest force skyhook asks for on every scenario, 13.7 kN) | (0, 5e5] |
     | `policy_frequency`, `simulation_frequency` | 50, 1000 | control and physics rates [Hz]: a whole multiple, at most 1000 substeps per control step | integer [10, 1000], integer [100, 20000] |
 
     `tractor_params` fields (`envs.core.plants.halfcar.TRACTOR_BOUNDS`, SI units; compact to large

@@ -50,6 +50,7 @@ CHECKED = {
             "sensing_features": True,
             "reward_relative_to_passive": True,
         },
+        {"action_mode": "damping_force", "damping_force_max": 4.0e3, "accel_noise_std": 0.05},
     ],
     "chassis/Cornering-v0": [
         {},
@@ -110,8 +111,9 @@ EQUIVALENCE_EXTRA = {
     # The inner slip loop's integrator is per-row episode state, read from the noisy observation.
     "chassis/Traction-v0": {"action_mode": "slip_target"},
     "chassis/MinimumTime-v0": {"action_mode": "slip_target"},
-    # The reward reads the passive twin's running episode sums.
-    "chassis/PreviewSuspension-v0": {"reward_relative_to_passive": True},
+    # The reward reads the passive twin's running episode sums; the force mode's conversion reads the
+    # noisy observation's deflection rate.
+    "chassis/PreviewSuspension-v0": {"reward_relative_to_passive": True, "action_mode": "damping_force"},
 }
 
 

@@ -336,6 +336,16 @@ def command_for_damping(damping: np.ndarray, valve: ValveParams) -> np.ndarray:
     return 2.0 * current_for_damping(damping, valve) / valve.current_max - 1.0
 
 
+def damping_for_force(force: np.ndarray, rate: np.ndarray) -> np.ndarray:
+    """The damping c ≥ 0 [N s/m] whose body force c ṡ (ṡ the deflection rate, compression +; the force
+    pushes the body up, the axle down) is the wanted `force` where a semi-active damper can give it
+    (force · ṡ > 0), else 0: it only dissipates. The semi-active laws (sky-hook, ground-hook, the clipped
+    optimal) and PreviewSuspension-v0's `action_mode="damping_force"` ask this of the wanted force, then
+    clip c to the valve's range."""
+    moving = rate != 0.0
+    return np.where(moving, np.maximum(force / np.where(moving, rate, 1.0), 0.0), 0.0)
+
+
 def current_from_command(command: np.ndarray, valve: ValveParams) -> np.ndarray:
     """Action in [−1, 1] → commanded current 0…current_max [A]."""
     return 0.5 * (np.clip(command, -1.0, 1.0) + 1.0) * valve.current_max
