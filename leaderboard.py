@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from agents.cli import (
+    ALGORITHM_NAMES,
     EXIT_INTERRUPTED,
     CliError,
     OneLineParser,
@@ -55,7 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     tune = commands.add_parser("tune", help="search hyperparameters with Ray Tune's Optuna search")
     tune.add_argument("--env", required=True, help="environment id")
-    tune.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="algorithm (default: %(default)s)")
+    tune.add_argument("--algo", choices=ALGORITHM_NAMES, default="ppo", help="algorithm (default: %(default)s)")
     tune.add_argument("--trials", type=int, required=True, help="hyperparameter samples")
     tune.add_argument("--timesteps", type=int, default=200_000, help="timesteps per sample (default: %(default)s)")
     tune.add_argument("--time-budget", type=float, default=None, metavar="SECONDS", help="per sample, optional")

@@ -1,4 +1,4 @@
-"""Train a PPO or SAC agent on a chassis-gym env, then score it against the baselines.
+"""Train a PPO, SAC, RecurrentPPO, TQC or CrossQ agent on a chassis-gym env, then score it against the baselines.
 
     python train.py                                   # PPO on chassis/Traction-v0, short budget
     python train.py --algo sac -n 200000 --seed 3 -P
@@ -32,6 +32,7 @@ import yaml
 
 import envs  # noqa: F401  (registers the environments)
 from agents.cli import (
+    ALGORITHM_NAMES,
     EXIT_INTERRUPTED,
     CliError,
     OneLineParser,
@@ -65,7 +66,13 @@ class Interrupted(Exception):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="train.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="algorithm (default: %(default)s)")
+    parser.add_argument(
+        "--algo",
+        choices=ALGORITHM_NAMES,
+        default="ppo",
+        help="algorithm: ppo, sac (stable-baselines3), ppo_lstm (RecurrentPPO), tqc, crossq (sb3-contrib) "
+        "(default: %(default)s)",
+    )
     parser.add_argument("--env", default=DEFAULT_ENV, help="environment id (default: %(default)s)")
     parser.add_argument(
         "-n",
@@ -180,7 +187,7 @@ def resolve_run(args: argparse.Namespace, given: set[str]) -> dict[str, Any]:
     if args.resume:
         return resumed_run(args, given)
     try:
-        hyperparams = load_hyperparams(args.algo, args.env, args.conf_file)
+        hyperparams = load_hyperparams(args.algo, args.env, args.conf_file, residual=args.residual is not None)
     except ConfigError as err:
         raise CliError(str(err)) from None
     env_kwargs = {**(hyperparams.pop("env_kwargs", None) or {}), **args.env_kwargs}
@@ -332,7 +339,7 @@ def record_evaluation(path: Path, timesteps: int, mean_return: float, metrics: d
 def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
     """Periodic deterministic evaluation on fixed seeds; keeps the best model and its statistics."""
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import VecNormalize
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
     from agents.evaluation import rollout
     from agents.sb3 import AgentController, atomic_write, save_agent
@@ -366,7 +373,7 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
             if self.num_timesteps < self.next_eval:
                 return True
             self.next_eval += eval_freq
-            stats = venv if isinstance(venv, VecNormalize) else None
+            stats = unwrap_vec_normalize(venv)
             controller = AgentController(
                 "agent",
                 self.model,
@@ -500,23 +507,25 @@ def planned_timesteps(model: Any, target: int) -> tuple[int | None, str]:
 
 
 def training_env(run: dict[str, Any], resume: bool) -> Any:
-    """The training VecEnv (VecNormalize'd when the run normalises; its statistics on resume)."""
+    """The training VecEnv (VecNormalize'd when the run normalises, its statistics on resume;
+    then VecFrameStack'ed when the entry stacks frames)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.sb3 import ConfigError, make_vec_env, normalize_kwargs
+    from agents.sb3 import ConfigError, frame_stack, make_vec_env, normalize_kwargs, stacked
 
     run_dir = Path(run["run_dir"])
     try:
         norm = normalize_kwargs(run["hyperparams"].get("normalize", False))
+        n_stack = frame_stack(run["hyperparams"])
         venv = make_vec_env(run["env"], run["n_envs"], training_seed(run), run["env_kwargs"], residual_spec(run))
     except ConfigError as err:
         raise CliError(str(err)) from None
     if norm is None:
-        return venv
+        return stacked(venv, n_stack)
     if not resume:
-        return VecNormalize(venv, **norm)
+        return stacked(VecNormalize(venv, **norm), n_stack)
     try:
-        return VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv)
+        return stacked(VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv), n_stack)
     except Exception as err:  # a corrupt or foreign pickle can raise almost anything
         raise CliError(f"--resume {run_dir}: vecnormalize.pkl cannot be loaded: {err}") from None
 

@@ -128,7 +128,8 @@ def current_hyperparams(trial: Trial) -> tuple[dict[str, Any], dict[str, Any]]:
     """(hyperparameters, env keywords) the trial's config file gives today, as train.py records them."""
     from agents.sb3 import load_hyperparams
 
-    block = load_hyperparams(algo_parts(trial.algo)[0], trial.env_id, trial.conf_file)
+    algo, baseline = algo_parts(trial.algo)
+    block = load_hyperparams(algo, trial.env_id, trial.conf_file, residual=baseline is not None)
     env_kwargs = {**(block.pop("env_kwargs", None) or {}), **trial.env_kwargs}
     return {k: v for k, v in block.items() if k not in ("n_envs", "n_timesteps")}, env_kwargs
 

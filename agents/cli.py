@@ -21,6 +21,9 @@ from typing import Any, Iterator, NoReturn, TextIO
 from envs.batched import SEED_LIMIT  # the envs' seed rule: integers in [0, 2**64)
 
 EXIT_USAGE = 2
+#: The algorithms train.py, the suites and `leaderboard.py tune` accept: agents.sb3.ALGORITHMS'
+#: keys, named here so that parsing a command line does not import torch.
+ALGORITHM_NAMES = ("ppo", "sac", "ppo_lstm", "tqc", "crossq")
 EXIT_INTERRUPTED = 130
 
 

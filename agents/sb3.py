@@ -1,8 +1,15 @@
-"""SB3 glue: hyperparameter files, building PPO/SAC on the native vector env, loading agents.
+"""SB3 glue: hyperparameter files, building agents on the native vector env, loading them.
 
-Hyperparameters live in `configs/<algo>.yml`, keyed by env id in the rl-baselines3-zoo format
-(`n_envs`, `n_timesteps`, `policy`, `normalize`, `policy_kwargs`, then the algorithm's own
-keywords), with a `default:` entry for env ids that have none.
+Algorithms (rl-baselines3-zoo names): `ppo` and `sac` (stable-baselines3), `ppo_lstm`
+(sb3-contrib's RecurrentPPO, an LSTM policy for partially observed tasks), `tqc` and `crossq`
+(sb3-contrib's off-policy successors of SAC). Hyperparameters live in `configs/<algo>.yml`, keyed
+by env id in the rl-baselines3-zoo format (`n_envs`, `n_timesteps`, `policy`, `normalize`,
+`frame_stack`, `policy_kwargs`, then the algorithm's own keywords); a residual agent's in
+`configs/<algo>-residual.yml`. A file may have a `default:` entry for env ids without their own; the
+project's files have none, so an env without a block is refused (blocks measured below the env's
+reference controller live in configs/experimental/, and the error points there). `frame_stack: k` feeds
+the policy the last k observations (SB3's VecFrameStack after the normalisation; a new episode
+starts from zeros), the other memory besides an LSTM.
 """
 
 from __future__ import annotations
@@ -17,26 +24,53 @@ from typing import Any, Callable
 import gymnasium as gym
 import numpy as np
 import yaml
+from sb3_contrib import TQC, CrossQ, RecurrentPPO
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecMonitor, unwrap_vec_normalize
 
 import envs  # noqa: F401  (registers the environments)
 from agents.vec_env import SB3VecEnv
 
-ALGORITHMS: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC}
+ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
+    "ppo": PPO,
+    "sac": SAC,
+    "ppo_lstm": RecurrentPPO,
+    "tqc": TQC,
+    "crossq": CrossQ,
+}
+#: The module of each algorithm's policy classes, as a saved model.zip records it (its "data"
+#: entry): how a model file tells which algorithm loads it.
+POLICY_MODULES = {
+    "stable_baselines3.common.policies": PPO,
+    "stable_baselines3.ppo.policies": PPO,
+    "stable_baselines3.sac.policies": SAC,
+    "sb3_contrib.common.recurrent.policies": RecurrentPPO,
+    "sb3_contrib.tqc.policies": TQC,
+    "sb3_contrib.crossq.policies": CrossQ,
+}
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 #: Keys of a hyperparameter entry that are not algorithm keywords.
-ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs")
+ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "frame_stack", "env_kwargs")
 
 
 class ConfigError(ValueError):
     """A hyperparameter file or entry that cannot be used."""
 
 
-def load_hyperparams(algo: str, env_id: str, conf_file: str | os.PathLike | None = None) -> dict[str, Any]:
+def config_path(algo: str, conf_file: str | os.PathLike | None = None, residual: bool = False) -> Path:
+    """`conf_file`, or the algorithm's default file: configs/<algo>.yml, configs/<algo>-residual.yml
+    for a residual agent."""
+    if conf_file:
+        return Path(conf_file)
+    return CONFIG_DIR / f"{algo}-residual.yml" if residual else CONFIG_DIR / f"{algo}.yml"
+
+
+def load_hyperparams(
+    algo: str, env_id: str, conf_file: str | os.PathLike | None = None, residual: bool = False
+) -> dict[str, Any]:
     """The hyperparameter entry for `env_id` (or `default`) from the algorithm's YAML file."""
-    path = Path(conf_file) if conf_file else CONFIG_DIR / f"{algo}.yml"
+    path = config_path(algo, conf_file, residual)
     if not path.is_file():
         raise ConfigError(f"hyperparameter file {path} does not exist")
     try:
@@ -47,8 +81,20 @@ def load_hyperparams(algo: str, env_id: str, conf_file: str | os.PathLike | None
         raise ConfigError(f"hyperparameter file {path} must map env ids to hyperparameters")
     entry = data.get(env_id, data.get("default"))
     if not isinstance(entry, dict):
-        raise ConfigError(f"hyperparameter file {path} has no entry for {env_id!r} and no 'default:' entry")
+        raise ConfigError(f"hyperparameter file {path} has no entry for {env_id!r}{_experimental_hint(algo, env_id)}")
     return dict(entry)
+
+
+def _experimental_hint(algo: str, env_id: str) -> str:
+    """Where the block measured below the env's reference controller lives, if there is one."""
+    path = CONFIG_DIR / "experimental" / f"{algo}.yml"
+    try:
+        has_entry = env_id in (yaml.safe_load(path.read_text()) or {})
+    except (OSError, yaml.YAMLError, TypeError):
+        has_entry = False
+    if has_entry:
+        return f" (configs/experimental/{algo}.yml has one, measured below the env's reference controller: pass -c)"
+    return ""
 
 
 def _parse_policy_kwargs(value: Any) -> dict[str, Any]:
@@ -82,6 +128,19 @@ def normalize_kwargs(value: Any) -> dict[str, Any] | None:
     return dict(value)
 
 
+def frame_stack(hyperparams: dict[str, Any]) -> int:
+    """The entry's `frame_stack` (1: the observation alone)."""
+    value = hyperparams.get("frame_stack", 1)
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 64:
+        raise ConfigError(f"frame_stack {value!r} must be an integer in [1, 64]")
+    return value
+
+
+def stacked(venv: VecEnv, n_stack: int) -> VecEnv:
+    """`venv` feeding the last `n_stack` observations (oldest first), or `venv` itself for 1."""
+    return venv if n_stack == 1 else VecFrameStack(venv, n_stack)
+
+
 def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None) -> VecEnv:
     """Native vector env (→ residual wrapper when `residual` is a `ResidualSpec`) → SB3
     adapter → VecMonitor (episode returns for the logger). ConfigError if the env keywords
@@ -109,13 +168,13 @@ def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]
 def build_model(
     algo: str, venv: VecEnv, hyperparams: dict[str, Any], seed: int, device: str, tensorboard_log: str | None
 ) -> BaseAlgorithm:
-    """An untrained PPO/SAC from a hyperparameter entry."""
+    """An untrained agent of `algo` from a hyperparameter entry."""
     kwargs = {k: v for k, v in hyperparams.items() if k not in ZOO_KEYS}
     if "policy_kwargs" in kwargs:
         kwargs["policy_kwargs"] = _parse_policy_kwargs(kwargs["policy_kwargs"])
     try:
         return ALGORITHMS[algo](
-            hyperparams.get("policy", "MlpPolicy"),
+            hyperparams.get("policy", "MlpLstmPolicy" if algo == "ppo_lstm" else "MlpPolicy"),
             venv,
             seed=seed,
             device=device,
@@ -164,13 +223,17 @@ def save_together(writers: dict[Path, Callable[[str], None]]) -> None:
 def save_agent(model: BaseAlgorithm, venv: VecEnv, folder: Path, prefix: str = "") -> None:
     """Save `<prefix>model.zip` and, when normalising, `<prefix>vecnormalize.pkl` as a pair."""
     writers: dict[Path, Callable[[str], None]] = {folder / f"{prefix}model.zip": model.save}
-    if isinstance(venv, VecNormalize):
-        writers[folder / f"{prefix}vecnormalize.pkl"] = venv.save
+    normalization = unwrap_vec_normalize(venv)  # below a VecFrameStack when the run stacks frames
+    if normalization is not None:
+        writers[folder / f"{prefix}vecnormalize.pkl"] = normalization.save
     save_together(writers)
 
 
 class AgentController:
-    """A trained SB3 agent behind the controller protocol of `baselines.base`."""
+    """A trained SB3 agent behind the controller protocol of `baselines.base`. It keeps what
+    the policy remembers per batch row, as training fed it: the last k observations of a
+    frame-stacking agent (k from the model's observation width) and an LSTM's states, both
+    cleared where an episode ends."""
 
     privileged = False
 
@@ -180,19 +243,52 @@ class AgentController:
         self.obs_rms = obs_rms
         self.clip_obs = clip_obs
         self.epsilon = epsilon
+        self.recurrent = isinstance(model, RecurrentPPO)
+        self.frames: np.ndarray | None = None  # (rows, policy width) stacked observations
+        self.lstm_states: Any = None
+        self.episode_start: np.ndarray | None = None
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
-        pass
+        self.frames = None
+        self.lstm_states = None
+        self.episode_start = np.ones(num_envs, dtype=bool)
 
     def episode_done(self, done: np.ndarray) -> None:
-        pass
+        if self.frames is not None:
+            self.frames[done] = 0.0
+        if self.episode_start is not None:
+            self.episode_start = self.episode_start | done
+
+    def _stack(self, obs: np.ndarray) -> np.ndarray:
+        """Shift the newest observation into each row's frames (VecFrameStack's order)."""
+        width = int(np.prod(self.model.observation_space.shape))
+        if width == obs.shape[1]:
+            return obs
+        if width % obs.shape[1]:
+            raise ValueError(
+                f"agent {self.name!r} takes observations of width {width}, not a multiple of the env's {obs.shape[1]}"
+            )
+        if self.frames is None or self.frames.shape[0] != obs.shape[0]:
+            self.frames = np.zeros((obs.shape[0], width))
+        self.frames = np.roll(self.frames, -obs.shape[1], axis=1)
+        self.frames[:, -obs.shape[1] :] = obs
+        return self.frames
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         if self.obs_rms is not None:  # VecNormalize's observation transform, frozen
             obs = np.clip(
                 (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon), -self.clip_obs, self.clip_obs
             )
-        action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
+        policy_obs = self._stack(np.asarray(obs, dtype=np.float64)).astype(np.float32)
+        if not self.recurrent:
+            action, _ = self.model.predict(policy_obs, deterministic=True)
+            return np.asarray(action, dtype=np.float64)
+        if self.episode_start is None or self.episode_start.shape[0] != obs.shape[0]:
+            self.episode_start, self.lstm_states = np.ones(obs.shape[0], dtype=bool), None
+        action, self.lstm_states = self.model.predict(
+            policy_obs, state=self.lstm_states, episode_start=self.episode_start, deterministic=True
+        )
+        self.episode_start = np.zeros(obs.shape[0], dtype=bool)
         return np.asarray(action, dtype=np.float64)
 
 
@@ -212,19 +308,35 @@ def resolve_agent_path(path: str | os.PathLike) -> tuple[Path, Path | None]:
     return path, stats if stats.is_file() else None
 
 
+def algorithm_of(model_path: Path) -> type[BaseAlgorithm] | None:
+    """The algorithm class a saved model.zip was trained with, from its policy's module
+    (None when the file does not say: an old or foreign zip)."""
+    import json
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(model_path) as archive:
+            data = json.loads(archive.read("data"))
+        return POLICY_MODULES.get(data["policy_class"]["__module__"])
+    except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
+        return None
+
+
 def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> AgentController:
-    """Load a PPO or SAC agent (and its observation normalisation) saved by train.py."""
+    """Load an agent (and its observation normalisation) saved by train.py."""
     model_path, stats_path = resolve_agent_path(path)
+    known = algorithm_of(model_path)
     model = None
     errors = []
-    for algo_class in (PPO, SAC):
+    for algo_class in [known] if known else ALGORITHMS.values():
         try:
             model = algo_class.load(model_path, device=device)
             break
         except Exception as err:  # wrong algorithm class: try the next one
             errors.append(f"{algo_class.__name__}: {err}")
     if model is None:
-        raise ValueError(f"{model_path} is not a PPO or SAC model ({'; '.join(errors)})")
+        names = "/".join(cls.__name__ for cls in ALGORITHMS.values())
+        raise ValueError(f"{model_path} is not a {names} model ({'; '.join(errors)})")
     obs_rms, clip_obs, epsilon = None, 10.0, 1e-8
     if stats_path is not None:
         try:

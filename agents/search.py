@@ -28,7 +28,7 @@ def space(algo: str) -> dict[str, Any]:
         "net_arch": tune.choice(list(NET_ARCHS)),
         "log_std_init": tune.uniform(-2.0, 1.0),
     }
-    if algo == "ppo":
+    if algo in ("ppo", "ppo_lstm"):
         return {
             **common,
             "n_steps": tune.choice([64, 128, 256, 512]),
@@ -38,13 +38,15 @@ def space(algo: str) -> dict[str, Any]:
             "clip_range": tune.choice([0.1, 0.2, 0.3]),
             "ent_coef": tune.loguniform(1e-8, 1e-2),
         }
-    return {
+    off_policy = {
         **common,
         "batch_size": tune.choice([128, 256, 512]),
-        "tau": tune.choice([0.005, 0.01, 0.02]),
         "train_freq": tune.choice([1, 4, 8]),
         "learning_starts": tune.choice([1000, 5000, 20000]),
     }
+    if algo == "crossq":  # no target networks: nothing to average
+        return off_policy
+    return {**off_policy, "tau": tune.choice([0.005, 0.01, 0.02])}
 
 
 def entry_with(base: dict[str, Any], sample: dict[str, Any]) -> dict[str, Any]:

@@ -3,7 +3,7 @@
     name: short
     envs:
       chassis/Traction-v0:
-        algos: [ppo, sac]          # and residual:<baseline> (a PPO residual on that baseline)
+        algos: [ppo, sac]          # ppo_lstm, tqc, crossq; residual:<baseline> (a PPO residual on it)
         agents:                    # optional: labelled variants, trained and scored beside the algos
           ppo_slip_target: {algo: ppo, env_kwargs: {action_mode: slip_target}, conf_file: configs/ppo.yml}
         seeds: [0, 1, 2]
@@ -31,7 +31,9 @@ from typing import Any
 
 import yaml
 
-ALGORITHMS = ("ppo", "sac")
+from agents.cli import ALGORITHM_NAMES
+
+ALGORITHMS = ALGORITHM_NAMES
 RESIDUAL = "residual:"
 ENV_KEYS = {
     "algos",
@@ -136,11 +138,23 @@ def _check_algo(where: str, env_id: str, algo: Any) -> str:
     return algo
 
 
+def _check_config(where: str, env_id: str, algo: str, conf_file: str | None) -> None:
+    """The trial's hyperparameter file has an entry for the env (train.py would refuse it mid-campaign)."""
+    from agents.sb3 import ConfigError, load_hyperparams
+
+    name, baseline = algo_parts(algo)
+    try:
+        load_hyperparams(name, env_id, conf_file, residual=baseline is not None)
+    except ConfigError as err:
+        raise SuiteError(f"{where}: {algo!r}: {err}") from None
+
+
 def _check_algos(where: str, env_id: str, algos: Any, allow_empty: bool) -> tuple[str, ...]:
     if not (isinstance(algos, list) and (algos or allow_empty)):
         raise SuiteError(f"{where}: algos must be a non-empty list of names, got {algos!r}")
     for algo in algos:
         _check_algo(where, env_id, algo)
+        _check_config(where, env_id, algo, None)
     if len(set(algos)) != len(algos):
         raise SuiteError(f"{where}: algos are listed twice: {algos}")
     return tuple(algos)
@@ -179,6 +193,7 @@ def _check_agents(
             raise SuiteError(f"{here}: give its algo ({list(ALGORITHMS)} or residual:<baseline>)")
         conf_file = _conf_file(here, spec.get("conf_file"))
         algo = _check_algo(here, env_id, spec["algo"])
+        _check_config(here, env_id, algo, conf_file)
         own = _check_kwargs(here, env_id, spec.get("env_kwargs"))
         _check_kwargs(here, env_id, {**base_kwargs, **own})  # valid together with the env's keywords
         variants.append(AgentVariant(label, algo, own, conf_file))

@@ -17,7 +17,7 @@ envs:
       default: {episodes: 8, seed: 1000, env_kwargs: {duration: 0.5}}
       test: {episodes: 8, seed: 2000, env_kwargs: {scenario: test, duration: 0.5}}
   chassis/StickSlip-v0:
-    algos: [ppo]
+    algos: ["residual:adaptive"]
     seeds: [0]
     timesteps: 2048
     n_envs: 8

@@ -10,7 +10,7 @@
 name: standard
 envs:
   chassis/Traction-v0:
-    algos: [ppo, sac]
+    algos: [ppo]
     agents:
       ppo_slip_target: {algo: ppo, env_kwargs: {action_mode: slip_target}, conf_file: configs/ppo-slip-target.yml}
     seeds: [0, 1, 2]
@@ -20,20 +20,22 @@ envs:
       default: {episodes: 64, seed: 1000}
       test: {episodes: 64, seed: 2000, env_kwargs: {scenario: test}}
   chassis/MinimumTime-v0:
-    algos: [ppo, sac]
+    algos: []
+    agents:
+      ppo_experimental: {algo: ppo, conf_file: configs/experimental/ppo.yml}
     eval_freq: 200000
     seeds: [0, 1, 2]
     timesteps: 2000000
     time_budget: 120
     test_sets: *sets
   chassis/TireWorkload-v0:
-    algos: [ppo, sac]
+    algos: [ppo]
     seeds: [0, 1, 2]
     timesteps: 2000000
     time_budget: 120
     test_sets: *sets
   chassis/StickSlip-v0:
-    algos: [ppo, sac, "residual:adaptive", "residual:lugre_observer"]
+    algos: ["residual:adaptive", "residual:lugre_observer"]
     residual_scale: 0.05
     eval_freq: 200000
     seeds: [0, 1, 2]
@@ -48,7 +50,7 @@ envs:
     time_budget: 120
     test_sets: *sets
   chassis/Cornering-v0:
-    algos: [ppo, sac, "residual:lambda_method"]
+    algos: ["residual:lambda_method"]
     seeds: [0, 1, 2]
     timesteps: 1000000
     time_budget: 120

@@ -1,87 +1,8 @@
-# SAC hyperparameters per env id, in the rl-baselines3-zoo format (`default:` applies to env
-# ids without an entry).
+# SAC hyperparameters per env id, in the rl-baselines3-zoo format.
 # SAC's cost is its gradient steps: one gradient step per env step runs at only ~100 steps/s
 # on 2 CPU cores. These configs therefore collect from many batched envs and take few
 # gradient steps per env step: with n_envs = 64, train_freq = 1 and gradient_steps = 4, SAC
 # makes 4 gradient steps per 64 env steps (1 per 16).
-
-default:
-  n_envs: 16
-  n_timesteps: !!float 1e5
-  policy: MlpPolicy
-  normalize: false
-
-chassis/Traction-v0:
-  n_envs: 64
-  n_timesteps: !!float 4e5
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
-  buffer_size: 300000
-  learning_starts: 10000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.99
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
-  policy_kwargs: "dict(net_arch=[64, 64])"
-
-chassis/MinimumTime-v0:
-  # Same gradient-step economy as Traction (4 gradient steps per 64 env steps); γ = 0.999
-  # because the maneuver's terminal penalty comes 1,000–3,000 steps after the start.
-  n_envs: 64
-  n_timesteps: !!float 1e6
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
-  buffer_size: 1000000
-  learning_starts: 20000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.999
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
-  # gSDE for exploration on the maneuver's time scale, as for PPO (see configs/ppo.yml).
-  use_sde: true
-  sde_sample_freq: 64
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
-
-chassis/TireWorkload-v0:
-  # Same gradient-step economy as Traction (4 gradient steps per 64 env steps); γ = 0.98 as
-  # for PPO (configs/ppo.yml). Pick the tire model with --env-kwargs tire_model:'brush'.
-  n_envs: 64
-  n_timesteps: !!float 1e6
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
-  buffer_size: 1000000
-  learning_starts: 10000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.98
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
-  policy_kwargs: "dict(net_arch=[64, 64])"
-
-chassis/StickSlip-v0:
-  # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps).
-  n_envs: 64
-  n_timesteps: !!float 1e6
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
-  buffer_size: 1000000
-  learning_starts: 10000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.99
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
-  policy_kwargs: "dict(net_arch=[64, 64])"
 
 chassis/PreviewSuspension-v0:
   # The reward relative to the passive twin, scaled per road (reward_relative_to_passive): the raw
@@ -105,23 +26,4 @@ chassis/PreviewSuspension-v0:
   tau: 0.005
   learning_rate: !!float 3e-4
   ent_coef: auto_0.01
-  policy_kwargs: "dict(net_arch=[128, 128])"
-
-chassis/Cornering-v0:
-  # Same gradient-step economy as the other envs (4 gradient steps per 32 env steps): SAC
-  # with one gradient step per env step learns at ~100 steps/s on 2 cores. Train one agent
-  # per scenario (--env-kwargs scenario:'traction' or 'braking').
-  n_envs: 32
-  n_timesteps: !!float 5e5
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': True}"
-  buffer_size: 1000000
-  learning_starts: 10000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.99
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
   policy_kwargs: "dict(net_arch=[128, 128])"

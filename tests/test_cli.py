@@ -228,6 +228,8 @@ def test_minimum_time_trains_and_scores_on_a_tiny_budget(tmp_path):
         [
             "--env",
             "chassis/MinimumTime-v0",
+            "-c",
+            str(ROOT / "configs" / "experimental" / "ppo.yml"),
             "-n",
             "512",
             "--n-envs",
@@ -257,6 +259,8 @@ def test_tire_workload_trains_and_scores_on_a_tiny_budget(tmp_path):
             "sac",
             "--env",
             "chassis/TireWorkload-v0",
+            "-c",
+            str(ROOT / "configs" / "experimental" / "sac.yml"),
             "-n",
             "512",
             "--n-envs",
@@ -285,6 +289,8 @@ def test_stick_slip_trains_and_scores_on_a_tiny_budget(tmp_path):
         [
             "--env",
             "chassis/StickSlip-v0",
+            "-c",
+            str(ROOT / "configs" / "experimental" / "ppo.yml"),
             "-n",
             "1024",
             "--n-envs",

@@ -190,6 +190,8 @@ def test_rounded_up_timesteps_are_reported_and_recorded(tmp_path, capsys, algo, 
     from agents.sb3 import load_agent
 
     argv = ["--algo", algo, "-n", str(requested), "--n-envs", str(n_envs), *QUIET_TRAIN, "-f", str(tmp_path), *TINY]
+    if algo == "sac":  # SAC's Traction-v0 block is not a default (configs/experimental/sac.yml says why)
+        argv += ["-c", str(Path(train.__file__).parent / "configs" / "experimental" / "sac.yml")]
     assert train.main(argv) == 0
     assert f"training to {trained:,} timesteps: {note}" in capsys.readouterr().out
     run = tmp_path / algo / "chassis_Traction-v0_1"

@@ -68,10 +68,14 @@ def test_short_training_and_reload_through_the_adapter(algo, tmp_path):
 
 
 def test_hyperparameter_files(tmp_path):
-    for algo in ("ppo", "sac"):
-        entry = load_hyperparams(algo, ENV_ID)
+    for algo, env_id in (("ppo", ENV_ID), ("sac", "chassis/PreviewSuspension-v0")):
+        entry = load_hyperparams(algo, env_id)
         assert entry["n_envs"] >= 16 and entry["policy"] == "MlpPolicy"
-    assert load_hyperparams("ppo", "chassis/Unknown-v0") == load_hyperparams("ppo", "default")
+    with pytest.raises(ConfigError, match="no entry for 'chassis/Unknown-v0'$"):
+        load_hyperparams("ppo", "chassis/Unknown-v0")
+    fallback = tmp_path / "fallback.yml"  # a user's file may still have rl-zoo's `default:` entry
+    fallback.write_text("default: {n_envs: 3}\n")
+    assert load_hyperparams("ppo", "chassis/Unknown-v0", fallback) == {"n_envs": 3}
     bad = tmp_path / "bad.yml"
     bad.write_text("chassis/Traction-v0: {n_envs: [1,\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
