@@ -13,8 +13,17 @@ from agents.sb3 import build_model, frame_stack, load_hyperparams, make_vec_env,
 ROOT = Path(__file__).resolve().parents[1]
 #: (algo, file) of every hyperparameter file; leaderboard suites are checked in tests/test_leaderboard.py.
 FILES = {
-    "ppo": ["ppo.yml", "ppo-slip-target.yml", "ppo-residual.yml", "experimental/ppo.yml"],
+    "ppo": [
+        "ppo.yml",
+        "ppo-slip-target.yml",
+        "ppo-damping-force.yml",
+        "ppo-residual.yml",
+        "experimental/ppo.yml",
+        "experimental/ppo-shaped.yml",
+    ],
     "sac": ["sac.yml", "experimental/sac.yml"],
+    "ppo_lstm": ["ppo_lstm.yml"],
+    "tqc": ["tqc.yml"],
 }
 BLOCKS = [
     (algo, name, env_id)
