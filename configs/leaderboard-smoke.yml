@@ -17,7 +17,9 @@ envs:
       default: {episodes: 8, seed: 1000, env_kwargs: {duration: 0.5}}
       test: {episodes: 8, seed: 2000, env_kwargs: {scenario: test, duration: 0.5}}
   chassis/StickSlip-v0:
-    algos: ["residual:adaptive"]
+    algos: []
+    agents:  # plain PPO's block is not a default (configs/experimental/ppo.yml); the machinery is what is tested
+      ppo_experimental: {algo: ppo, conf_file: configs/experimental/ppo.yml}
     seeds: [0]
     timesteps: 2048
     n_envs: 8

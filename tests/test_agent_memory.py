@@ -1,6 +1,6 @@
 """Agents with memory and the sb3-contrib algorithms: a frame-stacking agent and an LSTM agent are scored
 with the memory they were trained with (agents.sb3.AgentController), every algorithm's model file loads
-as its own class, and train.py trains each of them end to end on a tiny budget."""
+as its own class, and train.py trains and scores both kinds of memory end to end on a tiny budget."""
 
 from __future__ import annotations
 
@@ -114,10 +114,10 @@ def config_file(path: Path, algo: str, entry: dict) -> str:
     return str(path)
 
 
+# The two kinds of memory end to end (TQC and CrossQ train through the same off-policy path as SAC, whose CLI tests
+# are in test_cli.py; their models build, save, load and act in test_every_algorithm_loads_as_itself).
 TINY_ENTRIES = {
     "ppo_lstm": {"n_envs": 8, "n_steps": 32, "batch_size": 64, "policy_kwargs": "dict(lstm_hidden_size=8)"},
-    "tqc": {"n_envs": 8, "learning_starts": 64, "buffer_size": 2000, "batch_size": 32},
-    "crossq": {"n_envs": 8, "learning_starts": 64, "buffer_size": 2000, "batch_size": 32},
     "ppo": {"n_envs": 8, "n_steps": 32, "batch_size": 64, "frame_stack": 3, "normalize": True},
 }
 
