@@ -65,10 +65,10 @@ from envs.core.plants.halfcar import (
     ValveState,
     command_for_damping,
     current_for_damping,
-    damping_for_force,
     damping_from_current,
     gas_spring,
     linear_matrices,
+    semi_active_damping,
     valve_response,
 )
 
@@ -408,13 +408,9 @@ class LQPreview(_DampingController):
             travel[:, None] + self.positions[design] * (speed / self.design_speeds[design])[:, None]
         )
         force = -np.sum(self.state_gain[design] * state, axis=1) - np.sum(self.preview_gain[design] * register, axis=1)
-        damping = self.clipped_damping(force, rate)
+        damping = semi_active_damping(force, rate, self.valve)  # Tseng–Hedrick-1994's clipped optimal
         command = command_for_damping(damping, self.valve)
         self.replica.command(0.5 * (command + 1.0) * self.valve.current_max)
         self.previous_inputs = np.hstack([(self.replica.mean * rate)[:, None], step_road])
         self.time += self.dt
         return command[:, None]
-
-    def clipped_damping(self, force: np.ndarray, rate: np.ndarray) -> np.ndarray:
-        """Tseng–Hedrick-1994's clipped optimal: c = clip(F*/ṡ, c_min, c_max) where F*·ṡ > 0, else c_min."""
-        return np.clip(damping_for_force(force, rate), self.valve.damping_min, self.valve.damping_max)

@@ -26,12 +26,12 @@ from envs.core.plants.halfcar import (
     command_for_damping,
     current_for_damping,
     current_from_command,
-    damping_for_force,
     damping_from_current,
     explicit_step_limits,
     gas_spring,
     halfcar_forces,
     halfcar_step,
+    semi_active_damping,
     tractor_problems,
     valve_response,
 )
@@ -576,13 +576,11 @@ class PreviewSuspensionTask(StagedTask):
         """The valve command for the damper force F* = a · damping_force_max on the body (up +, c ṡ) at the
         measured deflection rate ṡ, read from the current observation as a baseline decodes it (float32
         rounding and clipping included): what the policy saw is what the conversion uses. c* = F*/ṡ
-        where the damper can give it, else 0 (`damping_for_force`), clipped to [c_min, c_max] (a force
-        it cannot give → the nearest it can: c_min for the wrong sign, c_max for too much), then the
-        inverse valve map: the semi-active baselines' conversion, so the valve's lag and hysteresis
-        stay the plant's."""
+        where the damper can give it, clipped to [c_min, c_max] (`semi_active_damping`: a force it cannot
+        give → the nearest it can: c_min for the wrong sign, c_max for too much), then the inverse valve
+        map: the semi-active baselines' conversion, so the valve's lag and hysteresis stay the plant's."""
         rate = np.asarray(self.obs[:, self.rate_column], dtype=np.float64) * DEFLECTION_RATE_SCALE
-        damping = damping_for_force(action * self.damping_force_max, rate)
-        return command_for_damping(np.clip(damping, self.valve.damping_min, self.valve.damping_max), self.valve)
+        return command_for_damping(semi_active_damping(action * self.damping_force_max, rate, self.valve), self.valve)
 
     def costs(self, record: StepRecord, column: int) -> dict[str, np.ndarray]:
         """The weighted costs (≥ 0) of one column (0: controlled tractor, 1: passive twin), by

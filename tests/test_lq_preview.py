@@ -9,6 +9,7 @@ from agents.evaluation import rollout
 from baselines import baseline_names, make_baseline
 from baselines.lq_preview import LQPreview, RoadMap
 from envs.core.control.linear import kalman_gain, lq_gain, zero_order_hold
+from envs.core.plants.halfcar import semi_active_damping
 from envs.preview_suspension import SURFACE_NAMES
 
 ENV_ID = "chassis/PreviewSuspension-v0"
@@ -62,12 +63,11 @@ def test_kalman_gain_makes_the_estimation_error_decay():
 
 def test_clipped_optimal_law_picks_the_branch():
     """Tseng–Hedrick's clipped optimal: F*/ṡ clipped to [c_min, c_max] where F*·ṡ > 0, else c_min."""
-    controller = LQPreview(make_env(1))
-    valve = controller.valve
+    valve = LQPreview(make_env(1)).valve
     force = np.array([1000.0, 1000.0, -1000.0, 1e5, 1.0, 500.0])
     rate = np.array([0.1, -0.1, -0.1, 0.1, 0.1, 0.0])
     expected = [1e4, valve.damping_min, 1e4, valve.damping_max, valve.damping_min, valve.damping_min]
-    np.testing.assert_allclose(controller.clipped_damping(force, rate), expected)
+    np.testing.assert_allclose(semi_active_damping(force, rate, valve), expected)
 
 
 def test_road_map_levels_scans_taken_at_unknown_heights():

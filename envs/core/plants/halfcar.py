@@ -346,6 +346,13 @@ def damping_for_force(force: np.ndarray, rate: np.ndarray) -> np.ndarray:
     return np.where(moving, np.maximum(force / np.where(moving, rate, 1.0), 0.0), 0.0)
 
 
+def semi_active_damping(force: np.ndarray, rate: np.ndarray, valve: ValveParams) -> np.ndarray:
+    """The valve's damping nearest to the wanted body `force` at deflection rate ṡ: `damping_for_force`
+    clipped to [c_min, c_max] (a force of the wrong sign → c_min, too much → c_max). The clipped-optimal
+    law (lq_preview) and `action_mode="damping_force"` both convert a wanted force with this."""
+    return np.clip(damping_for_force(force, rate), valve.damping_min, valve.damping_max)
+
+
 def current_from_command(command: np.ndarray, valve: ValveParams) -> np.ndarray:
     """Action in [−1, 1] → commanded current 0…current_max [A]."""
     return 0.5 * (np.clip(command, -1.0, 1.0) + 1.0) * valve.current_max
