@@ -10,7 +10,7 @@ final estimates) and, optionally, per-step traces for plots.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -27,16 +27,19 @@ class RolloutResult:
 def rollout(
     vec_env: Any,
     controller: Controller,
-    seed: int,
+    seed: int | Sequence[int],
     record: bool = False,
     max_steps: int = 1_000_000,
     episodes_done: Callable[[int], None] | None = None,
 ) -> RolloutResult:
     """Run every sub-env of `vec_env` for exactly one episode under `controller`;
-    `episodes_done(k)` is told each time k more episodes have ended (a progress bar)."""
+    `episodes_done(k)` is told each time k more episodes have ended (a progress bar). Rows are
+    seeded seed, seed+1, …, or one seed each from a sequence (equal seeds: the same episode side by
+    side in one batch, as a per-row controller compares controllers at one batch's cost)."""
     n = vec_env.num_envs
-    obs, info = vec_env.reset(seed=seed)
-    controller.reset(n, seed)
+    seeds = int(seed) if np.ndim(seed) == 0 else [int(s) for s in seed]
+    obs, info = vec_env.reset(seed=seeds)
+    controller.reset(n, seeds if isinstance(seeds, int) else seeds[0])
     finished = np.zeros(n, dtype=bool)
     returns = np.zeros(n)
     metrics: dict[str, np.ndarray] = {}

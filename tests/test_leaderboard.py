@@ -1,23 +1,20 @@
 """leaderboard.py: bad suites refused before any trial; the smoke suite end to end on an embedded Ray
-(outputs exist and parse, the aggregate is computed); a rerun skips everything; a campaign killed
-mid-training resumes its trial from the checkpoint and ends with the timesteps of an uninterrupted run."""
+(outputs exist and parse, the aggregate is computed); a rerun skips everything; an agent variant's trial.
+The campaign's other machinery (resume after a kill, failures, staleness, tune) is tests/test_campaign.py."""
 
 from __future__ import annotations
 
 import csv
-import json
 import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 import yaml
 
 import leaderboard
-from agents.campaign import Trial, read_record, train_argv, trials_of
+from agents.campaign import read_record, train_argv, trials_of
 from agents.suite import SuiteError, load_suite, parse_suite
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,105 +156,6 @@ def test_a_rerun_skips_every_finished_trial_and_scoring(smoke):
     assert {p: p.read_text() for p in (out / "trials").glob("*.yml")} == records
 
 
-def test_a_killed_campaign_resumes_its_trial_from_the_checkpoint(tmp_path):
-    suite = tmp_path / "kill.yml"
-    data = yaml.safe_load(SMOKE.read_text())
-    entry = data["envs"]["chassis/Traction-v0"]
-    entry.update(
-        seeds=[0], timesteps=40960, checkpoint_freq=1024, eval_freq=100000, test_sets={"default": {"episodes": 2}}
-    )
-    suite.write_text(yaml.safe_dump({"name": "kill", "envs": {"chassis/Traction-v0": entry}}))
-    out = tmp_path / "out"
-    env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    command = [sys.executable, str(ROOT / "leaderboard.py"), "run", "--suite", str(suite), "--out", str(out)]
-    process = subprocess.Popen(
-        command, cwd=ROOT, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    trial = trials_of(load_suite(suite))[0]
-    checkpoint = trial.run_dir(out) / "model.zip"
-    deadline = time.time() + 300
-    while not checkpoint.is_file() and time.time() < deadline and process.poll() is None:
-        time.sleep(0.2)
-    assert checkpoint.is_file(), "no checkpoint was written"
-    os.killpg(process.pid, signal.SIGKILL)  # the driver, the embedded Ray and its workers: no clean-up
-    process.wait()
-    assert read_record(trial.record_path(out)) is None  # the trial never finished
-    resumed = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
-    assert resumed.returncode == 0, resumed.stderr[-3000:]
-    record = read_record(trial.record_path(out))
-    config = yaml.safe_load((trial.run_dir(out) / "config.yml").read_text())
-    assert record["status"] == "finished" and config.get("resumed") == 1
-    assert record["timesteps"] == 40960  # what the uninterrupted run ends with (40 collections of 1024)
-    assert json.loads(next((out / "scores").rglob("ppo__seed0.json")).read_text())["training_seed"] == 0
-
-
-def test_trial_names_and_folders_are_stable():
-    trial = Trial("chassis/Traction-v0", "residual:src", 3, 100, None, {}, -1, 10, 10)
-    assert trial.name == "chassis_Traction-v0__residual-src__seed3"
-    assert trial.run_dir(Path("o")) == Path("o/runs/chassis_Traction-v0/residual-src/seed_3/ppo/chassis_Traction-v0_1")
-
-
-def test_the_search_space_maps_to_rl_zoo_entries():
-    from agents.search import entry_with, space
-
-    base = {"n_envs": 64, "policy": "MlpPolicy", "policy_kwargs": "dict(net_arch=[64, 64])", "learning_rate": 3e-4}
-    entry = entry_with(base, {"learning_rate": 1e-4, "net_arch": "[128, 128]", "log_std_init": -0.5, "n_steps": 256})
-    assert entry["learning_rate"] == 1e-4 and entry["n_steps"] == 256 and entry["n_envs"] == 64
-    assert entry["policy_kwargs"] == "dict(net_arch=[128, 128], log_std_init=-0.500)"
-    assert base["learning_rate"] == 3e-4  # the base entry is not changed
-    assert {"n_steps", "clip_range", "gae_lambda"} <= set(space("ppo")) and "tau" in space("sac")
-
-
-def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
-    out = tmp_path / "best.yml"
-    command = [sys.executable, str(ROOT / "leaderboard.py"), "tune", "--env", "chassis/Traction-v0", "--trials", "2"]
-    command += ["--timesteps", "1024", "--eval-episodes", "4", "--out", str(out), "--no-progress"]
-    env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    text = out.read_text()
-    assert text.startswith("# leaderboard.py tune --env chassis/Traction-v0 --algo ppo --trials 2")
-    block = yaml.safe_load(text)["chassis/Traction-v0"]
-    assert block["policy_kwargs"].startswith("dict(net_arch=") and 1e-5 <= block["learning_rate"] <= 3e-3
-    from agents.sb3 import load_hyperparams
-
-    assert load_hyperparams("ppo", "chassis/Traction-v0", out)["n_steps"] == block["n_steps"]  # train.py -c reads it
-
-
-def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_path):
-    from agents.campaign import run_trial
-    from agents.report import trial_table
-
-    suite = load_suite(SMOKE).only(["chassis/Traction-v0"])
-    good = trials_of(suite)[0]
-    bad = Trial(**{**good.spec(), "env_kwargs": {"surface": "lava"}})  # a suite would refuse it; a trial can fail
-    record = run_trial(bad, tmp_path)
-    assert record["status"] == "failed" and "unknown surface 'lava'" in record["error"]
-    assert read_record(bad.record_path(tmp_path))["status"] == "failed"
-    good_record = good.record_path(tmp_path)
-    good_record.parent.mkdir(parents=True, exist_ok=True)
-    good_record.write_text(bad.record_path(tmp_path).read_text())  # the report reads the suite's trial names
-    rows = "\n".join(trial_table(suite, tmp_path))
-    assert "**failed**: " in rows and "lava" in rows and "not run or interrupted" in rows  # seed 1 never ran
-
-
-def test_a_score_from_older_env_or_baseline_code_is_stale(tmp_path, monkeypatch):
-    from agents import campaign
-    from agents.suite import TestSet
-
-    (tmp_path / "envs").mkdir()
-    law = tmp_path / "envs" / "law.py"
-    law.write_text("GAIN = 1.0\n")
-    before = campaign.code_digest(tmp_path, ("envs",))
-    law.write_text("GAIN = 2.0\n")
-    campaign.code_digest.cache_clear()
-    assert campaign.code_digest(tmp_path, ("envs",)) != before
-    item = campaign.Scoring("chassis/Traction-v0", TestSet("default", 4, 1000, {}), "src")
-    fingerprint = item.fingerprint(tmp_path)
-    monkeypatch.setattr(campaign, "code_digest", lambda: "another")
-    assert item.fingerprint(tmp_path) != fingerprint
-
-
 def test_an_agent_variant_trains_with_its_own_keywords_and_is_scored_under_its_label(tmp_path):
     conf = tmp_path / "ppo.yml"
     conf.write_text((ROOT / "configs" / "ppo.yml").read_text())
@@ -274,18 +172,3 @@ def test_an_agent_variant_trains_with_its_own_keywords_and_is_scored_under_its_l
     assert argv[argv.index("--conf-file") + 1] == str(conf.resolve())
     assert "action_rate_weight:0.1" in argv and "duration:0.5" in argv and "--conf-file" not in train_argv(plain, out)
     assert variant.log_folder(out) != plain.log_folder(out) and "ppo_smooth" in variant.name
-
-
-def test_a_trial_whose_config_block_changed_is_not_finished_and_trains_again(tmp_path):
-    from agents.campaign import current_hyperparams, is_finished, write_yaml
-
-    conf = tmp_path / "ppo.yml"
-    conf.write_text((ROOT / "configs" / "ppo.yml").read_text())
-    trial = Trial("chassis/Traction-v0", "ppo", 0, 1024, None, {"duration": 0.5}, 8, 10, 10, conf_file=str(conf))
-    out = tmp_path / "out"
-    hyperparams, env_kwargs = current_hyperparams(trial)
-    write_yaml(trial.run_dir(out) / "config.yml", {"hyperparams": hyperparams, "env_kwargs": env_kwargs})
-    write_yaml(trial.record_path(out), {"status": "finished", "spec": trial.spec()})
-    assert is_finished(trial, out)
-    conf.write_text(conf.read_text().replace("n_steps: 128", "n_steps: 256"))
-    assert not is_finished(trial, out)  # the agent was trained with n_steps 128: it is trained again

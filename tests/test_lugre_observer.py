@@ -5,7 +5,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from agents.evaluation import rollout
 from baselines import make_baseline
 from envs.core.control.friction_compensation import LuGreCompensationLaw, LuGreObserver, PIDLaw
 from envs.core.plants.friction import LuGreParams, stribeck_force
@@ -14,15 +13,14 @@ ENV_ID = "chassis/StickSlip-v0"
 DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]
 
 
-def run(name, num_envs=1, controller_kwargs=None, **kwargs):
-    vec = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
-    if controller_kwargs:
-        from baselines.stick_slip import LuGreObserverCompensation
+def controllers(names, **lugre_kwargs):
+    """name → factory; "pid_mass": the observer on a PID whose nominal mass is `lugre_kwargs`' mass."""
+    from baselines.stick_slip import LuGreObserverCompensation
 
-        controller = LuGreObserverCompensation(vec, **controller_kwargs)
-    else:
-        controller = make_baseline(ENV_ID, name, vec)
-    return rollout(vec, controller, seed=1000).metrics
+    factories = {name: (lambda vec, name=name: make_baseline(ENV_ID, name, vec)) for name in names}
+    if lugre_kwargs:
+        factories["pid_mass"] = lambda vec: LuGreObserverCompensation(vec, **lugre_kwargs)
+    return factories
 
 
 def test_at_constant_velocity_the_estimate_settles_on_the_stribeck_curve():
@@ -67,9 +65,9 @@ def test_the_law_is_the_pid_plus_the_estimate_and_uses_the_nominal_model_only():
 
 
 @pytest.fixture(scope="module")
-def paper_reference():
+def paper_reference(side_by_side):
     """Eq. 36 (T = 16 s) at the default 1 kHz control: `scenario="paper"` runs it at 10 kHz (docs/results.md)."""
-    return {name: run(name, reference="paper") for name in ("pid", "lugre_observer")}
+    return side_by_side(ENV_ID, controllers(("pid", "lugre_observer")), [1000], reference="paper")
 
 
 def test_dwell_error_below_pid_in_every_dwell_of_the_paper_reference(paper_reference):
@@ -78,12 +76,10 @@ def test_dwell_error_below_pid_in_every_dwell_of_the_paper_reference(paper_refer
 
 
 @pytest.fixture(scope="module")
-def short_default():
+def short_default(side_by_side):
     """2 episodes of `default` with 2 moves each (the plant is Table 1, the observer's nominal model)."""
     names = ("pid", "adaptive", "lugre_observer")
-    metrics = {name: run(name, num_envs=2, moves=2) for name in names}
-    metrics["pid_mass"] = run("lugre_observer", num_envs=2, controller_kwargs={"mass": 1.5}, moves=2)
-    return metrics
+    return side_by_side(ENV_ID, controllers(names, mass=1.5), [1000, 1001], moves=2)
 
 
 def test_on_the_default_moves_it_beats_pid_and_adaptive_in_every_episode(short_default):

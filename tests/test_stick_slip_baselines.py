@@ -1,11 +1,9 @@
 """Jeon-2000 reference behaviour of the StickSlip-v0 baselines (docs/design.md#reference-numbers): the paper's
 reference (eq. 36) at its 0.1 ms control period (`scenario="paper"`)."""
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
-from agents.evaluation import rollout
 from baselines import make_baseline
 from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw
 
@@ -14,14 +12,16 @@ DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]
 
 
 @pytest.fixture(scope="module")
-def paper():
-    results = {}
-    for name in ("adaptive", "adaptive_no_pe", "pid"):
-        vec = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="vector_entry_point", scenario="paper")
-        metrics = rollout(vec, make_baseline(ENV_ID, name, vec), seed=0).metrics
-        results[name] = np.array([metrics[key][0] for key in DWELLS])
-        results[name + "_metrics"] = metrics
+def paper(side_by_side):
+    names = ("adaptive", "adaptive_no_pe", "pid")
+    metrics = side_by_side(ENV_ID, {name: baseline(name) for name in names}, [0], scenario="paper")
+    results = {name: np.array([metrics[name][key][0] for key in DWELLS]) for name in names}
+    results.update({name + "_metrics": metrics[name] for name in names})
     return results
+
+
+def baseline(name):
+    return lambda vec: make_baseline(ENV_ID, name, vec)
 
 
 def test_adaptive_dwell_error_falls_over_successive_dwells(paper):
