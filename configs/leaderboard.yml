@@ -6,9 +6,11 @@
 # (`default`, seeds 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
-# 120 s on MinimumTime-v0, TireWorkload-v0 and Cornering-v0, 300 s for StickSlip-v0's residuals, 420 s for
-# Traction-v0's TQC (its PPO runs stop at 1.2 M timesteps, in about a minute) and for PreviewSuspension-v0,
-# whose agents still improve at 7 minutes. The 33 runs and the scoring take about 80 minutes there.
+# 120 s on MinimumTime-v0 and Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes
+# for their 2 M timesteps beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's
+# residuals; 420 s for Traction-v0's TQC (its PPO runs stop at 1.2 M timesteps, in about a minute) and for
+# PreviewSuspension-v0, whose agents still improve at 7 minutes. The 33 runs and the scoring take about 80
+# minutes there.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -35,7 +37,7 @@ envs:
     algos: [ppo]
     seeds: [0, 1, 2]
     timesteps: 2000000
-    time_budget: 120
+    time_budget: 300
     test_sets: *sets
   chassis/StickSlip-v0:
     algos: ["residual:adaptive", "residual:lugre_observer"]
