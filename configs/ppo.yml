@@ -3,24 +3,28 @@
 # train.py runs the env as one native batched vector env (n_envs rows, no subprocesses).
 
 chassis/Traction-v0:
-  # n_timesteps is the short budget of `python train.py` (about 1 minute of training on 2
-  # CPU cores at ~20,000 steps/s, then the scoreboard); docs/results.md records longer runs
-  # (-n 3000000) with the same hyperparameters.
+  # From the search `leaderboard.py tune --env chassis/Traction-v0 --algo ppo --trials 12 --timesteps 1200000
+  # --time-budget 120` (2026-12-23, Optuna's TPE, 10 min on 2 cores): best sample's score 0.606 on the 32
+  # evaluation episodes from seed 500 (the others 0.596 … −4.96), reached at 0.42 M timesteps in its 120 s. Trained
+  # to 1.2 M (358 s beside another run), seed 0: mean_accel 3.2174 m/s² on `default` (the previous block, a
+  # [64, 64] net with batch 2048 and 5 epochs: 3.2037; `src` 3.1969, `src_oracle` 3.2247) and 2.2216 on `test`
+  # (2.2124; `src` 2.2553). Its larger net and 10 epochs of 256-sample batches cost 5x the previous block's
+  # wall time (about 6 minutes a run). docs/results.md records both.
   n_envs: 64
   n_timesteps: !!float 1.2e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   n_steps: 128
-  batch_size: 2048
-  n_epochs: 5
-  gamma: 0.99            # horizon ≈ 100 steps = 0.2 s at 500 Hz: slip dynamics are fast
-  gae_lambda: 0.95
-  learning_rate: !!float 3e-4
-  clip_range: 0.2
-  ent_coef: 0.0
-  # A wide initial exploration (std e^0.5 ≈ 1.6 before clipping) mattered most in a sweep
-  # (docs/results.md): log_std_init −1 plateaued at limit_ratio 0.959, 0.5 reached 0.981.
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=0.5)"
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.95            # horizon ≈ 20 steps = 40 ms at 500 Hz: the slip dynamics settle within it
+  gae_lambda: 0.986
+  learning_rate: !!float 2.29e-4
+  clip_range: 0.1
+  ent_coef: !!float 5.1e-8
+  # A wide initial exploration (std e^0.89 ≈ 2.4 before clipping; the hand-tuned block's sweep found e^0.5 far
+  # better than e^−1, docs/results.md).
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=0.891)"
 
 chassis/TireWorkload-v0:
   # Dense per-step reward (the force along the wanted direction, at most 1) and a regulation
