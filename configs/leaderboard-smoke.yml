@@ -25,6 +25,7 @@ envs:
     n_envs: 8
     eval_freq: 100000   # none: a StickSlip evaluation (10 kHz physics) costs more than this training
     checkpoint_freq: 2048
+    env_kwargs: {moves: 1}   # episodes of one move and its dwell: 1-4 s instead of 4-16
     baselines: [pid, adaptive]
     test_sets:
-      default: {episodes: 4, seed: 1000}
+      default: {episodes: 4, seed: 1000, env_kwargs: {moves: 1}}
