@@ -65,23 +65,28 @@ class _SideBySide:
         return merged
 
 
-def rollout_side_by_side(env_id: str, controllers: dict, seeds: list[int], **env_kwargs) -> dict[str, dict]:
-    """Each of `controllers` (name → factory of a controller from a vector env) on the episodes of `seeds`,
-    all in one batch: name → its rows' episode metrics (the same episodes for every controller)."""
+def rollout_side_by_side(env_id: str, controllers, seeds: list[int], **env_kwargs) -> dict[str, dict]:
+    """`controllers` (baseline names, or name → a baseline's name or a factory of a controller from a vector
+    env) on the episodes of `seeds`, all in one batch: name → its rows' episode metrics (the same episodes for
+    every controller)."""
     import gymnasium as gym
 
     from agents.evaluation import rollout
+    from baselines import make_baseline
 
     def make(num_envs: int):
         return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **env_kwargs)
 
+    def build(spec, vec):
+        return make_baseline(env_id, spec, vec) if isinstance(spec, str) else spec(vec)
+
+    specs = controllers if isinstance(controllers, dict) else {name: name for name in controllers}
     rows = len(seeds)
     block_env = make(rows)
-    parts = [factory(block_env) for factory in controllers.values()]
+    parts = [build(spec, block_env) for spec in specs.values()]
     metrics = rollout(make(rows * len(parts)), _SideBySide(parts, rows), seed=list(seeds) * len(parts)).metrics
     return {
-        name: {key: value[k * rows : (k + 1) * rows] for key, value in metrics.items()}
-        for k, name in enumerate(controllers)
+        name: {key: value[k * rows : (k + 1) * rows] for key, value in metrics.items()} for k, name in enumerate(specs)
     }
 
 

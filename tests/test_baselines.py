@@ -90,9 +90,7 @@ def test_controllers_side_by_side_see_the_episodes_they_see_alone(side_by_side):
     """Rows seeded one each (`rollout(seed=[...])`) and a per-row controller: each controller's block
     reproduces its own rollout on the same seeds, so a batch of controllers compares them fairly."""
     names = ("src", "full_throttle")
-    together = side_by_side(
-        ENV_ID, {name: lambda vec, name=name: make_baseline(ENV_ID, name, vec) for name in names}, [7, 8]
-    )
+    together = side_by_side(ENV_ID, names, [7, 8])
     for name in names:
         env = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point")
         alone = rollout(env, make_baseline(ENV_ID, name, env), seed=7).metrics

@@ -13,16 +13,6 @@ ENV_ID = "chassis/StickSlip-v0"
 DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]
 
 
-def controllers(names, **lugre_kwargs):
-    """name → factory; "pid_mass": the observer on a PID whose nominal mass is `lugre_kwargs`' mass."""
-    from baselines.stick_slip import LuGreObserverCompensation
-
-    factories = {name: (lambda vec, name=name: make_baseline(ENV_ID, name, vec)) for name in names}
-    if lugre_kwargs:
-        factories["pid_mass"] = lambda vec: LuGreObserverCompensation(vec, **lugre_kwargs)
-    return factories
-
-
 def test_at_constant_velocity_the_estimate_settles_on_the_stribeck_curve():
     """e = 0, v held: ẑ → sgn(v) g(v)/σ0 and F̂ → g(v) sgn(v) + σ2 v, at 1 kHz where a dt reaches 600."""
     velocity = np.array([-1.0, -2e-3, 5e-4, 0.3])
@@ -67,7 +57,7 @@ def test_the_law_is_the_pid_plus_the_estimate_and_uses_the_nominal_model_only():
 @pytest.fixture(scope="module")
 def paper_reference(side_by_side):
     """Eq. 36 (T = 16 s) at the default 1 kHz control: `scenario="paper"` runs it at 10 kHz (docs/results.md)."""
-    return side_by_side(ENV_ID, controllers(("pid", "lugre_observer")), [1000], reference="paper")
+    return side_by_side(ENV_ID, ("pid", "lugre_observer"), [1000], reference="paper")
 
 
 def test_dwell_error_below_pid_in_every_dwell_of_the_paper_reference(paper_reference):
@@ -78,8 +68,11 @@ def test_dwell_error_below_pid_in_every_dwell_of_the_paper_reference(paper_refer
 @pytest.fixture(scope="module")
 def short_default(side_by_side):
     """2 episodes of `default` with 2 moves each (the plant is Table 1, the observer's nominal model)."""
-    names = ("pid", "adaptive", "lugre_observer")
-    return side_by_side(ENV_ID, controllers(names, mass=1.5), [1000, 1001], moves=2)
+    from baselines.stick_slip import LuGreObserverCompensation
+
+    controllers = {name: name for name in ("pid", "adaptive", "lugre_observer")}
+    controllers["pid_mass"] = lambda vec: LuGreObserverCompensation(vec, mass=1.5)  # the PID's nominal mass
+    return side_by_side(ENV_ID, controllers, [1000, 1001], moves=2)
 
 
 def test_on_the_default_moves_it_beats_pid_and_adaptive_in_every_episode(short_default):

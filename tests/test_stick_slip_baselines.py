@@ -4,7 +4,6 @@ reference (eq. 36) at its 0.1 ms control period (`scenario="paper"`)."""
 import numpy as np
 import pytest
 
-from baselines import make_baseline
 from envs.core.control.friction_compensation import AdaptiveGains, AdaptiveLaw
 
 ENV_ID = "chassis/StickSlip-v0"
@@ -14,14 +13,10 @@ DWELLS = [f"dwell_{k}_error_um" for k in range(1, 5)]
 @pytest.fixture(scope="module")
 def paper(side_by_side):
     names = ("adaptive", "adaptive_no_pe", "pid")
-    metrics = side_by_side(ENV_ID, {name: baseline(name) for name in names}, [0], scenario="paper")
+    metrics = side_by_side(ENV_ID, names, [0], scenario="paper")
     results = {name: np.array([metrics[name][key][0] for key in DWELLS]) for name in names}
     results.update({name + "_metrics": metrics[name] for name in names})
     return results
-
-
-def baseline(name):
-    return lambda vec: make_baseline(ENV_ID, name, vec)
 
 
 def test_adaptive_dwell_error_falls_over_successive_dwells(paper):
