@@ -90,8 +90,16 @@ OBSERVATION = ObservationLayout(
             2.0,
             len(PREVIEW_DISTANCES),
         ),
+        Block(
+            "prior_braking_limit",
+            "braking-limit speed V_lim(X) of the prior map at the CG (`braking_limit_feature=True`)",
+            "m/s",
+            SPEED_SCALE,
+            5.0,
+            "B",
+        ),
     ),
-    sizes={"A": ("vehicle", "drive", "vehicle_params")},
+    sizes={"A": ("vehicle", "drive", "vehicle_params"), "B": ("braking_limit_feature",)},
 )
 
 
@@ -124,6 +132,7 @@ def default_config() -> dict[str, Any]:
         "reward_shaping": "none",
         "shaping_time_weight": 1.0,
         "shaping_brake_weight": 1.0,
+        "braking_limit_feature": False,
         **ACTION_DEFAULTS,
     }
 
@@ -228,6 +237,7 @@ VALIDATORS = {
     "reward_shaping": choice(("none", "oracle")),
     "shaping_time_weight": number(0.0, 1e3),
     "shaping_brake_weight": number(0.0, 1e3),
+    "braking_limit_feature": choice((False, True)),
     **ACTION_VALIDATORS,
 }
 
@@ -258,7 +268,8 @@ class Episodes(BatchState):
     """Episode specifications, one per row: the targets, the true road and the prior map (rows
     x_start, x_end, μmax of K true and Kp prior segments; μmax elsewhere) and the oracle's times.
     With reward_shaping="oracle" also the oracle's time t*(X) and the true braking-limit curve V_lim(X)
-    on its grid (G points from 0 to Xf; a single unused 0 otherwise, so the default costs no memory).
+    on its grid (G points from 0 to Xf; a single unused 0 otherwise, so the default costs no memory); with
+    braking_limit_feature=True the prior map's braking-limit curve on the same grid (else a single 0).
     Drawn ahead of use in pools; the task's `episode` holds each row's current one."""
 
     x_final: np.ndarray = batch_field(fill=1.0)
@@ -272,6 +283,7 @@ class Episodes(BatchState):
     oracle_t_switch: np.ndarray = batch_field(fill=1.0)
     oracle_time: np.ndarray = batch_field(("grid",))
     oracle_limit: np.ndarray = batch_field(("grid",))
+    prior_limit: np.ndarray = batch_field(("prior_grid",))
 
 
 @dataclass
@@ -332,13 +344,19 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         # alone, and a run's fixed cost (~2 s) would be paid per episode.
         self.pool_size = int(np.clip(BATCH_EPISODES // n, 2, POOL_SIZE))
         # Keyword-sized memory per row: its episode pool and history of maps, the oracle grid.
-        row_bytes = 8.0 * (2 * self.pool_size + 2) * (3 * (self.n_true + self.n_prior) + 2 * self.oracle_points)
+        self.braking_limit_feature = config["braking_limit_feature"]
+        curves = 2 + int(self.braking_limit_feature)  # the oracle's two, the prior map's braking limit
+        row_bytes = 8.0 * (2 * self.pool_size + 2) * (3 * (self.n_true + self.n_prior) + curves * self.oracle_points)
         check_memory("MinimumTime-v0", ("x_final", "friction_map", "prior_map"), row_bytes, n)
         top = max(config["v_initial"][1], config["v_final"][1], self.estimation.speed_hold)
         self.check_drivable("MinimumTime-v0", np.linspace(0.5, top, 12), "v_initial, v_final, the estimation run")
         self.shaping = config["reward_shaping"] != "none"
         self.episode = Episodes.zeros(
-            n, true=self.n_true, prior=self.n_prior, grid=self.oracle_points if self.shaping else 1
+            n,
+            true=self.n_true,
+            prior=self.n_prior,
+            grid=self.oracle_points if self.shaping else 1,
+            prior_grid=self.oracle_points if self.braking_limit_feature else 1,
         )
         self.road = road_from_segments(self.episode.true_segments, self.episode.true_default, self.lambda_p0)
         self.max_steps = np.ones(n, dtype=np.int64)  # per row: the time limit depends on the oracle
@@ -352,7 +370,7 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         self.steps = np.zeros(n, dtype=np.int64)
         self.progress = Progress.zeros(n, axles=self.n_axles)
         self.preview = np.asarray(PREVIEW_DISTANCES)
-        self.observation_layout = OBSERVATION.resolve(A=self.n_axles)
+        self.observation_layout = OBSERVATION.resolve(A=self.n_axles, B=int(self.braking_limit_feature))
         self.obs = self.observation_layout.zeros(n)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_axles,), np.float32)
         self.single_observation_space = self.observation_layout.space()
@@ -429,6 +447,12 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         prior_segments, prior_default = self._prior(segments, true_default, x_final, u[:, 8])
         # The shaping potential's curves, kept per episode so a step only interpolates them.
         curves = (plan.t_path, plan.v_limit) if self.shaping else (np.zeros((m, 1)), np.zeros((m, 1)))
+        prior_limit = np.zeros((m, 1))
+        if self.braking_limit_feature:  # the bang-bang baselines' curve, on the oracle's grid
+            prior_road = road_from_segments(prior_segments, prior_default, self.lambda_p0)
+            prior_limit = braking_limit_curve(prior_road, self.car, np.zeros(m), x_final, v_final, self.oracle_points)[
+                1
+            ]
         return Episodes(
             x_final=x_final,
             v_initial=v_initial,
@@ -441,6 +465,7 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
             oracle_t_switch=plan.t_switch,
             oracle_time=curves[0],
             oracle_limit=curves[1],
+            prior_limit=prior_limit,
         )
 
     def _limit_at_start(self, road: Any, x_final: np.ndarray, v_final: np.ndarray) -> np.ndarray:
@@ -565,23 +590,26 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         −shaping_brake_weight·speed_weight·(√(Vf² + max(0, V² − V_lim(X)²)) − Vf), the speed error at
         the line of full braking from (X, V) on the true map when the excess of V² over the curve is kept."""
         episode = self.episode
-        position = self.state.position[index]
         speed = self.state.speed[index]
-        times, limits = episode.oracle_time[index], episode.oracle_limit[index]
-        # Linear interpolation on the row's uniform grid 0..Xf (clamped at its ends).
-        last = self.oracle_points - 1
-        k = np.clip(position / episode.x_final[index] * last, 0.0, last)
-        low = np.minimum(k.astype(np.int64), last - 1)
-        w = k - low
-        rows = np.arange(len(position))
-        t_here = (1.0 - w) * times[rows, low] + w * times[rows, low + 1]
-        v_limit = (1.0 - w) * limits[rows, low] + w * limits[rows, low + 1]
+        times = episode.oracle_time[index]
+        t_here = self.on_grid(times, index)
+        v_limit = self.on_grid(episode.oracle_limit[index], index)
         time_part = -self.config["shaping_time_weight"] * (times[:, -1] - t_here)
         v_final = episode.v_final[index]
         excess = np.maximum(speed * speed - v_limit * v_limit, 0.0)
         arrival_error = np.sqrt(v_final * v_final + excess) - v_final
         brake_part = -self.config["shaping_brake_weight"] * self.config["speed_weight"] * arrival_error
         return time_part, brake_part
+
+    def on_grid(self, curve: np.ndarray, index: Any) -> np.ndarray:
+        """A curve of rows `index` on their oracle grid (G points, 0 to Xf) at the CG's position: linear
+        interpolation, clamped at the grid's ends."""
+        last = self.oracle_points - 1
+        k = np.clip(self.state.position[index] / self.episode.x_final[index] * last, 0.0, last)
+        low = np.minimum(k.astype(np.int64), last - 1)
+        w = k - low
+        rows = np.arange(len(k))
+        return (1.0 - w) * curve[rows, low] + w * curve[rows, low + 1]
 
     def reward_terms(self, action: np.ndarray, record: PeriodRecord) -> dict[str, np.ndarray]:
         """−dt (the part before the line on the finishing step); the terminal penalty at the end;
@@ -617,9 +645,7 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         speed, wheel, accel, self.noise_streams = self.sensors(index, accel, self.noise_streams, reset)
         position = self.state.position[index]
         episode = self.episode
-        self.observation_layout.write(
-            self.obs,
-            index,
+        values = dict(
             speed=speed,
             wheel_speed=wheel,
             distance_to_go=episode.x_final[index] - position,
@@ -631,6 +657,9 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
                 episode.prior_segments[index], episode.prior_default[index], position[:, None] + self.preview
             ),
         )
+        if self.braking_limit_feature:
+            values["prior_braking_limit"] = self.on_grid(episode.prior_limit[index], index)
+        self.observation_layout.write(self.obs, index, **values)
 
     def accumulate(self, record: PeriodRecord) -> None:
         """The peak speed and its time; the crossing's time and speed (NaN unless this step crossed)."""
@@ -727,8 +756,8 @@ class MinimumTimeEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (4 + 3A + 11,), float32)`, clipped to the bounds below, A = number of driven
-    axles as in the action. What the car's sensors give (optional Gaussian noise on speeds and
+    `Box(-high, high, (4 + 3A + 11 + B,), float32)`, clipped to the bounds below, A = number of driven
+    axles as in the action, B = 1 with `braking_limit_feature=True`, else 0. What the car's sensors give (optional Gaussian noise on speeds and
     acceleration), the targets and the prior map ahead; never the true road. The blocks in vector
     order (an entry is the physical value divided by its scaling; `env.observation_layout.decode(obs)`
     gives the values back by name):
@@ -743,9 +772,16 @@ class MinimumTimeEnv(TaskEnv):
     | slip ratio of each driven axle, from the measured speeds | `slip` | A | – | 1 | ±1 |
     | previous (clipped) action | `previous_action` | A | – | 1 | ±1 |
     | prior-map μmax at 0, 2, 4, …, 20 m ahead of the CG | `prior_mu_ahead` | 11 | – | 1 | ±2 |
+    | braking-limit speed V_lim(X) of the prior map at the CG (`braking_limit_feature=True`) | `prior_braking_limit` | B | m/s | / 20 | ±5 |
 
     The preview `prior_mu_ahead` comes from the *prior* map, never from the true one unless
-    `prior_map="true"`.
+    `prior_map="true"`. So does `prior_braking_limit`: the highest speed at the CG from which full braking
+    (μmax M g, the oracle's force limit) on the prior map still reaches Vf at Xf, the curve the bang-bang
+    baselines switch on (`envs.core.limits.minimum_time.braking_limit_curve`, integrated once per episode on the
+    oracle's 1 cm grid and interpolated at X). It adds no knowledge, only what the driver could compute from
+    `info["prior_map"]` and the targets: a feature a control engineer gives a learner, so that the switch
+    from traction to braking is a comparison of two inputs instead of a backward integration the policy must
+    learn.
 
     Rates. Control and physics run at 500 Hz (2 ms), not a 10 ms period, for the reason
     given in Traction-v0: the thesis' SRC gains ring or go unstable at 10 ms once a wheel
@@ -849,6 +885,7 @@ class MinimumTimeEnv(TaskEnv):
     | `speed_noise_std`, `accel_noise_std` | 0, 0 | sensor noise (also in the estimation run) | [0, 10] |
     | `reward_shaping` | `"none"` | `"none"` (the reward of −dt and the terminal penalty only) or `"oracle"` (adds the potential-based shaping `info["reward_shaping"]` from the oracle's time and the true braking-limit curve; see Rewards) | the listed values |
     | `shaping_time_weight`, `shaping_brake_weight` | 1.0, 1.0 | weights w_t of Φ's time part (1: the oracle's pace earns 0) and w_b of its braking part (1: the share of the terminal speed penalty already certain), in `"oracle"` shaping | [0, 1000]; [0, 1000] |
+    | `braking_limit_feature` | `False` | add the prior map's braking-limit speed at the CG to the observation (`prior_braking_limit`, see Observation Space) | `False`, `True` |
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (motor torque / T_max per driven axle) or `"slip_target"` (slip ratio λ* = a·`slip_target_max` per driven axle, negative brakes, tracked by the env's inner SRC loop on the measured speeds; see Action Space) | the listed values |
     | `slip_target_max` | 0.4 | λ* at a = ±1 in `slip_target` mode (covers the library's peak slips 0.015–0.40 and braking) | (0, 0.9) |
     | `slip_control_natural_frequency` | 15.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the `src` baseline's) | [1, 100] |

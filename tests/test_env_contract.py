@@ -30,7 +30,7 @@ CHECKED = {
     ],
     "chassis/MinimumTime-v0": [
         {"scenario": "tab7"},
-        {"prior_map": "true", "speed_noise_std": 0.05, "accel_noise_std": 0.2},
+        {"prior_map": "true", "speed_noise_std": 0.05, "accel_noise_std": 0.2, "braking_limit_feature": True},
         {"scenario": "tab7", "action_mode": "slip_target", "slip_control_natural_frequency": 30.0},
     ],
     "chassis/TireWorkload-v0": [
@@ -73,7 +73,11 @@ EQUIVALENCE = {
     ),
     # Sensor noise and estimated priors on random roads: the pooled episode generation must not
     # change what a row sees.
-    "chassis/MinimumTime-v0": (dict(x_final=(8.0, 12.0), speed_noise_std=0.05, accel_noise_std=0.1), 1500, (0.0, 1.0)),
+    "chassis/MinimumTime-v0": (
+        dict(x_final=(8.0, 12.0), speed_noise_std=0.05, accel_noise_std=0.1, braking_limit_feature=True),
+        1500,
+        (0.0, 1.0),
+    ),
     "chassis/TireWorkload-v0": (
         dict(duration=0.1, settle_time=0.02, speed_noise_std=0.05, slip_angle_noise_std=0.001),
         120,
