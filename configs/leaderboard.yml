@@ -1,16 +1,17 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
 # action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method`
-# ±10 %) and, on MinimumTime-v0, which has no default agent, the best experimental one (PPO on the shaped
-# reward, configs/experimental/ppo-shaped.yml); 3 training seeds each, the in-distribution test set
-# (`default`, seeds 1000+) and the held-out one (`test`, seeds 2000+).
+# ±10 %) and, on MinimumTime-v0, which has no default agent, the best experimental one (PPO with the slip-ratio
+# action, the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml);
+# 3 training seeds each, the in-distribution test set (`default`, seeds 1000+) and the held-out one (`test`,
+# seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
-# 120 s on MinimumTime-v0 and Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes
-# for their 2 M timesteps beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's
-# residuals; 420 s for Traction-v0's TQC (its PPO runs stop at 1.2 M timesteps, in about a minute) and for
-# PreviewSuspension-v0, whose agents still improve at 7 minutes. The 33 runs and the scoring take about 80
-# minutes there.
+# 120 s on Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
+# beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
+# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0, and 600 s on
+# MinimumTime-v0, whose agents still improve at 7 and 10 minutes. The 33 runs and the scoring take about
+# 100 minutes there.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -27,11 +28,11 @@ envs:
   chassis/MinimumTime-v0:
     algos: []
     agents:
-      ppo_shaped: {algo: ppo, conf_file: configs/experimental/ppo-shaped.yml}
-    eval_freq: 200000
+      ppo_braking_limit: {algo: ppo, conf_file: configs/experimental/ppo-braking-limit.yml}
+    eval_freq: 400000
     seeds: [0, 1, 2]
-    timesteps: 2000000
-    time_budget: 120
+    timesteps: 20000000
+    time_budget: 600
     test_sets: *sets
   chassis/TireWorkload-v0:
     algos: [ppo]

@@ -20,6 +20,7 @@ FILES = {
         "ppo-residual.yml",
         "experimental/ppo.yml",
         "experimental/ppo-shaped.yml",
+        "experimental/ppo-braking-limit.yml",
     ],
     "sac": ["sac.yml", "experimental/sac.yml"],
     "ppo_lstm": ["ppo_lstm.yml"],
