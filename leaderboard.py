@@ -4,7 +4,7 @@ held-out test sets, and report normalized scores with bootstrap intervals (docs/
     python leaderboard.py run --suite configs/leaderboard.yml [--out DIR] [--address ADDR]
                               [--cpus-per-trial 1] [--max-concurrent N] [--only ENV_ID ...]
     python leaderboard.py report --out DIR
-    python leaderboard.py tune --env ID --algo ppo --trials N [--address ADDR] [--out FILE]
+    python leaderboard.py tune --env ID --algo ppo [-c FILE] --trials N [--address ADDR] [--out FILE]
 
 Without --address Ray starts inside this process (no dashboard, a small object store, at most the
 machine's cores); with --address it joins a running cluster (`ray start --head` on one machine,
@@ -57,6 +57,13 @@ def build_parser() -> argparse.ArgumentParser:
     tune = commands.add_parser("tune", help="search hyperparameters with Ray Tune's Optuna search")
     tune.add_argument("--env", required=True, help="environment id")
     tune.add_argument("--algo", choices=ALGORITHM_NAMES, default="ppo", help="algorithm (default: %(default)s)")
+    tune.add_argument(
+        "-c",
+        "--conf-file",
+        default=None,
+        help="hyperparameter YAML whose entry for the env the samples override, its env_kwargs kept "
+        "(default: configs/<algo>.yml)",
+    )
     tune.add_argument("--trials", type=int, required=True, help="hyperparameter samples")
     tune.add_argument("--timesteps", type=int, default=200_000, help="timesteps per sample (default: %(default)s)")
     tune.add_argument("--time-budget", type=float, default=None, metavar="SECONDS", help="per sample, optional")
@@ -136,9 +143,15 @@ def report_command(args: argparse.Namespace) -> int:
 
 def tune_command(args: argparse.Namespace) -> int:
     from agents.cli import check_env_kwargs
+    from agents.sb3 import ConfigError, load_hyperparams
     from agents.search import search
 
     check_env_kwargs(args.env, {})
+    try:  # every sample trains from this entry: a missing one is refused before Ray starts
+        entry = load_hyperparams(args.algo, args.env, args.conf_file)
+    except ConfigError as err:
+        raise CliError(str(err)) from None
+    check_env_kwargs(args.env, entry.get("env_kwargs") or {})
     if args.trials < 1 or args.timesteps < 1 or args.eval_episodes < 1:
         raise CliError("--trials, --timesteps and --eval-episodes must be >= 1")
     out = Path(args.out) if args.out else Path("results") / "tune" / f"{args.algo}_{args.env.replace('/', '_')}.yml"

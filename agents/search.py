@@ -1,8 +1,9 @@
 """Hyperparameter search for `leaderboard.py tune` (docs/leaderboard.md): Ray Tune with Optuna's TPE
 sampler over a documented space per algorithm. Each sample trains through train.py with the env's
-configs/<algo>.yml entry overridden by the sampled values, then is scored by the env's normalized
-score on the periodic-evaluation seeds (train.EVAL_SEED onwards: never the leaderboard's test seeds).
-The best sample is written as an rl-baselines3-zoo YAML block, with every sample's score recorded."""
+configs/<algo>.yml entry (or that of the file given with -c, its env_kwargs kept) overridden by the sampled
+values, then is scored by the env's normalized score on the periodic-evaluation seeds (train.EVAL_SEED
+onwards: never the leaderboard's test seeds). The best sample is written as an rl-baselines3-zoo YAML block,
+with every sample's score recorded."""
 
 from __future__ import annotations
 
@@ -78,7 +79,7 @@ def sample_score(setup: dict[str, Any], sample: dict[str, Any], folder: Path) ->
     from evaluate import agent_spec
 
     env_id, algo = setup["env"], setup["algo"]
-    entry = entry_with(load_hyperparams(algo, env_id), sample)
+    entry = entry_with(load_hyperparams(algo, env_id, setup["conf_file"]), sample)
     conf = folder / "hyperparams.yml"
     conf.write_text(yaml.safe_dump({env_id: entry}, sort_keys=False))
     argv = ["--algo", algo, "--env", env_id, "-c", str(conf), "-n", str(setup["timesteps"]), "-f", str(folder)]
@@ -115,6 +116,8 @@ def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "time_budget": args.time_budget,
         "eval_episodes": args.eval_episodes,
         "seed": args.seed,
+        # Absolute: the trials run in their own folders.
+        "conf_file": str(Path(args.conf_file).resolve()) if args.conf_file else None,
     }
     started = time.time()
     tuner = tune.Tuner(
@@ -134,13 +137,15 @@ def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     )
     results = tuner.fit()
     best = results.get_best_result()
-    entry = entry_with(load_hyperparams(args.algo, args.env), best.config["sample"])
+    entry = entry_with(load_hyperparams(args.algo, args.env, args.conf_file), best.config["sample"])
     entry["n_timesteps"] = float(args.timesteps)
     samples = sorted(
         (r.metrics.get("score", float("nan")) for r in results if r.metrics), key=lambda s: -s if np.isfinite(s) else 0
     )
+    base = f" -c {args.conf_file}" if args.conf_file else ""
     header = (
-        f"# leaderboard.py tune --env {args.env} --algo {args.algo} --trials {args.trials} --timesteps {args.timesteps}"
+        f"# leaderboard.py tune --env {args.env} --algo {args.algo}{base} --trials {args.trials}"
+        f" --timesteps {args.timesteps}"
         f"\n# best mean score {best.metrics['score']:.4f} on {args.eval_episodes} evaluation episodes (seed "
         f"{EVAL_SEED}…); all samples: {', '.join(f'{s:.3f}' for s in samples)}; {time.time() - started:.0f} s\n"
     )

@@ -71,19 +71,39 @@ def test_the_search_space_maps_to_rl_zoo_entries():
 
 
 def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
+    """The samples override the entry of the file given with -c (here the slip-target block, whose env_kwargs the
+    written block keeps)."""
     out = tmp_path / "best.yml"
     command = [sys.executable, str(ROOT / "leaderboard.py"), "tune", "--env", "chassis/Traction-v0", "--trials", "2"]
-    command += ["--timesteps", "1024", "--eval-episodes", "4", "--out", str(out), "--no-progress"]
+    command += ["-c", "configs/ppo-slip-target.yml", "--timesteps", "1024", "--eval-episodes", "4"]
+    command += ["--out", str(out), "--no-progress"]
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
     text = out.read_text()
-    assert text.startswith("# leaderboard.py tune --env chassis/Traction-v0 --algo ppo --trials 2")
+    assert text.startswith(
+        "# leaderboard.py tune --env chassis/Traction-v0 --algo ppo -c configs/ppo-slip-target.yml --trials 2"
+    )
     block = yaml.safe_load(text)["chassis/Traction-v0"]
     assert block["policy_kwargs"].startswith("dict(net_arch=") and 1e-5 <= block["learning_rate"] <= 3e-3
+    assert block["env_kwargs"] == {"action_mode": "slip_target"}
     from agents.sb3 import load_hyperparams
 
     assert load_hyperparams("ppo", "chassis/Traction-v0", out)["n_steps"] == block["n_steps"]  # train.py -c reads it
+
+
+def test_tune_refuses_an_env_without_an_entry_before_any_sample(tmp_path, capsys):
+    import leaderboard
+
+    out = tmp_path / "tune" / "best.yml"
+    assert leaderboard.main(["tune", "--env", "chassis/MinimumTime-v0", "--trials", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "no entry for 'chassis/MinimumTime-v0'" in err and "configs/experimental/ppo.yml" in err
+    assert err.count("\n") == 1 and not (tmp_path / "tune").exists()
+    assert (
+        leaderboard.main(["tune", "--env", "chassis/Traction-v0", "--trials", "1", "-c", str(tmp_path / "no.yml")]) == 2
+    )
+    assert "does not exist" in capsys.readouterr().err
 
 
 def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_path):
