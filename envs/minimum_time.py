@@ -347,7 +347,7 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         self.braking_limit_feature = config["braking_limit_feature"]
         curves = 2 + int(self.braking_limit_feature)  # the oracle's two, the prior map's braking limit
         row_bytes = 8.0 * (2 * self.pool_size + 2) * (3 * (self.n_true + self.n_prior) + curves * self.oracle_points)
-        check_memory("MinimumTime-v0", ("x_final", "friction_map", "prior_map"), row_bytes, n)
+        check_memory("MinimumTime-v0", ("x_final", "friction_map", "prior_map", "braking_limit_feature"), row_bytes, n)
         top = max(config["v_initial"][1], config["v_final"][1], self.estimation.speed_hold)
         self.check_drivable("MinimumTime-v0", np.linspace(0.5, top, 12), "v_initial, v_final, the estimation run")
         self.shaping = config["reward_shaping"] != "none"
@@ -450,9 +450,9 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
         prior_limit = np.zeros((m, 1))
         if self.braking_limit_feature:  # the bang-bang baselines' curve, on the oracle's grid
             prior_road = road_from_segments(prior_segments, prior_default, self.lambda_p0)
-            prior_limit = braking_limit_curve(prior_road, self.car, np.zeros(m), x_final, v_final, self.oracle_points)[
-                1
-            ]
+            _, prior_limit = braking_limit_curve(
+                prior_road, self.car, np.zeros(m), x_final, v_final, self.oracle_points
+            )
         return Episodes(
             x_final=x_final,
             v_initial=v_initial,
@@ -757,8 +757,9 @@ class MinimumTimeEnv(TaskEnv):
     ## Observation Space
 
     `Box(-high, high, (4 + 3A + 11 + B,), float32)`, clipped to the bounds below, A = number of driven
-    axles as in the action, B = 1 with `braking_limit_feature=True`, else 0. What the car's sensors give (optional Gaussian noise on speeds and
-    acceleration), the targets and the prior map ahead; never the true road. The blocks in vector
+    axles as in the action, B = 1 with `braking_limit_feature=True`, else 0. What the car's sensors give
+    (optional Gaussian noise on speeds and acceleration), the targets and the prior map ahead; never the true
+    road. The blocks in vector
     order (an entry is the physical value divided by its scaling; `env.observation_layout.decode(obs)`
     gives the values back by name):
 
@@ -776,12 +777,12 @@ class MinimumTimeEnv(TaskEnv):
 
     The preview `prior_mu_ahead` comes from the *prior* map, never from the true one unless
     `prior_map="true"`. So does `prior_braking_limit`: the highest speed at the CG from which full braking
-    (μmax M g, the oracle's force limit) on the prior map still reaches Vf at Xf, the curve the bang-bang
-    baselines switch on (`envs.core.limits.minimum_time.braking_limit_curve`, integrated once per episode on the
-    oracle's 1 cm grid and interpolated at X). It adds no knowledge, only what the driver could compute from
-    `info["prior_map"]` and the targets: a feature a control engineer gives a learner, so that the switch
-    from traction to braking is a comparison of two inputs instead of a backward integration the policy must
-    learn.
+    (the oracle's force limit μmax M g, with the driving resistance) on the prior map still reaches Vf at Xf, the
+    curve the bang-bang baselines switch on (`envs.core.limits.minimum_time.braking_limit_curve`, integrated once
+    per episode on the oracle's grid of at most 1 cm and interpolated at X). It adds no knowledge, only what the
+    driver could compute from `info["prior_map"]` and the targets: a feature a control engineer gives a learner,
+    so that the switch from traction to braking is a comparison of two inputs instead of a backward integration
+    the policy must learn.
 
     Rates. Control and physics run at 500 Hz (2 ms), not a 10 ms period, for the reason
     given in Traction-v0: the thesis' SRC gains ring or go unstable at 10 ms once a wheel

@@ -115,28 +115,34 @@ def test_the_observation_decodes_by_name_and_the_docstring_shows_its_layout():
     assert OBSERVATION.table() in inspect.cleandoc(MinimumTimeEnv.__doc__)
 
 
-def test_the_braking_limit_feature_is_the_bang_bang_curve_of_the_prior_map():
+@pytest.mark.parametrize("prior", ["uniform", [(8.0, 14.0, 0.15)]])
+def test_the_braking_limit_feature_is_the_bang_bang_curve_of_the_prior_map(prior):
     """`prior_braking_limit` is V_lim(X) of the prior map, the curve the bang-bang baselines switch on, at the
-    CG along the whole episode; on a uniform prior it is the braking distance's speed, whatever the true road."""
-    env = MinimumTimeEnv(braking_limit_feature=True, prior_map="uniform", prior_mu=0.5, patch_probability=1.0)
+    CG along the whole episode, whatever the true road (here with a patch the prior does not show); on a uniform
+    prior it is the braking distance's speed."""
+    env = MinimumTimeEnv(braking_limit_feature=True, prior_map=prior, prior_mu=0.5, patch_probability=1.0)
     assert env.observation_space.shape == (4 + 3 * 2 + len(PREVIEW_DISTANCES) + 1,)
     assert MinimumTimeEnv().observation_space.shape == (4 + 3 * 2 + len(PREVIEW_DISTANCES),)
     obs, info = env.reset(seed=4)
     x_final, v_final = info["x_final"], info["v_final_target"]
-    prior = road_from_segments(info["prior_map"][None], np.array([info["prior_mu_default"]]), env.car.lambda_p0)
-    grid, curve = braking_limit_curve(prior, env.car, np.zeros(1), np.array([x_final]), np.array([v_final]), 4001)
+    prior_road = road_from_segments(info["prior_map"][None], np.array([info["prior_mu_default"]]), env.car.lambda_p0)
+    points = env.unwrapped.task.oracle_points
+    grid, curve = braking_limit_curve(
+        prior_road, env.car, np.zeros(1), np.array([x_final]), np.array([v_final]), points
+    )
     car = VehicleArrays.from_params(env.car)
     done, positions = False, []
     while not done:
         measured = env.observation_layout.decode(obs[None])
         position = x_final - measured["distance_to_go"][0]
         v_limit = measured["prior_braking_limit"][0]
-        assert v_limit == pytest.approx(np.interp(position, grid[0], curve[0]), abs=1e-4)
-        # Full braking at μ = 0.5 with driving resistance: between μg and μg + F_DR(V_lim)/M.
-        squared = v_limit**2 - v_final**2
-        most = 0.5 * GRAVITY + driving_resistance(np.array([v_limit]), car.drag)[0] / car.mass
-        distance = max(x_final - position, 0.0)
-        assert 2.0 * 0.5 * GRAVITY * distance * (1 - 1e-3) <= squared <= 2.0 * most * distance * (1 + 1e-3) + 1e-3
+        # float32 observations: 1e-6 relative in V_lim and in the distance to go (times a slope of ~2 /s)
+        assert v_limit == pytest.approx(np.interp(position, grid[0], curve[0]), abs=2e-5)
+        if prior == "uniform":  # full braking at μ = 0.5 with driving resistance: between μg and μg + F_DR(V_lim)/M
+            squared = v_limit**2 - v_final**2
+            most = 0.5 * GRAVITY + driving_resistance(np.array([v_limit]), car.drag)[0] / car.mass
+            distance = max(x_final - position, 0.0)
+            assert 2.0 * 0.5 * GRAVITY * distance * (1 - 1e-3) <= squared <= 2.0 * most * distance * (1 + 1e-3) + 1e-3
         positions.append(position)
         obs, _, terminated, truncated, _ = env.step(np.array([0.3, 0.3], dtype=np.float32))
         done = terminated or truncated
