@@ -2,16 +2,16 @@
 # action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method`
 # ±10 %) and, on MinimumTime-v0, which has no default agent, the best experimental one (PPO with the slip-ratio
-# action, the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml);
-# 3 training seeds each, the in-distribution test set (`default`, seeds 1000+) and the held-out one (`test`,
-# seeds 2000+).
+# action at 100 Hz, the prior map's braking-limit speed and the shaped reward,
+# configs/experimental/ppo-braking-limit.yml); 3 training seeds each, the in-distribution test set (`default`,
+# seeds 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s on Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
 # beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
-# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0, and 600 s on
-# MinimumTime-v0, whose agents still improve at 7 and 10 minutes. The 33 runs and the scoring take about
-# 100 minutes there.
+# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0, whose agents
+# still improve at 7 minutes; 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14
+# minutes found no better checkpoint). The 33 runs and the scoring take about 100 minutes there.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:

@@ -10,7 +10,7 @@ from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
 from envs.car import ACTION_DEFAULTS, ACTION_VALIDATORS, LongitudinalCar
-from envs.car import ACTION_KEYWORDS as ACTION_KEYWORDS  # what an action means: scored with the trained values
+from envs.car import ACTION_KEYWORDS as CAR_ACTION_KEYWORDS
 from envs.config import (
     CAR_DOC,
     VEHICLE_DEFAULTS,
@@ -70,6 +70,11 @@ METRICS = (
     "limit_ratio",
 )
 
+
+#: What an action means, so an agent is scored with the values it was trained with: the action mode's keywords
+#: and the control rate (how long an action is held, and the period the accelerometer averages over). A policy
+#: deciding at 100 Hz on the slip-ratio action learns the maneuver far better than at 500 Hz (docs/results.md).
+ACTION_KEYWORDS = (*CAR_ACTION_KEYWORDS, "policy_frequency")
 
 #: The observation, A = number of driven axles (set by the car: `vehicle`, `drive`, `vehicle_params`,
 #: which also size the action): an agent is scored on an env built with the values it was trained with.
@@ -878,7 +883,7 @@ class MinimumTimeEnv(TaskEnv):
     | `lambda_p0` | car's (0.16) | peak slip of the tire curves | `None` or [0.02, 0.5] |
     | `prior_map` | `"estimated"` | `"estimated"` (estimation run, docs/design.md#friction-estimation), `"true"`, `"uniform"` (μ = `prior_mu` everywhere; also the fallback of an estimation run that trusted no sweep, e.g. under speed noise far beyond its 1 m/s floor) or an explicit map `[(x_start, x_end, mu_max), …]` over `prior_mu` (e.g. the rows of `info["prior_map"]` or of `envs.core.control.friction_estimation.estimate_friction_map`) | as `friction_map` for a map |
     | `prior_mu` | 0.5 | μmax of the uniform or explicit prior elsewhere | [0.05, 1.5] |
-    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz | integer [10, 10000]; integer [100, 50000] |
+    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz (an agent is scored at the control rate it was trained at: it sets how long an action is held) | integer [10, 10000]; integer [100, 50000] |
     | `time_limit_factor` | 2.0 | truncation after this multiple of the oracle time (+1 s) | [1, 100] |
     | `stop_speed` | 0.05 | m/s below which the car has stopped short | [0, 5] |
     | `speed_weight`, `distance_weight` | 1.0, 1.0 | terminal penalty in s per m/s and s per m | [0, 1000] |

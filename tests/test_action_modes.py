@@ -187,6 +187,14 @@ def test_the_action_keywords_are_carried_from_training_to_scoring(env_id):
     assert (scoring["action_mode"], scoring["slip_target_max"]) == ("torque", 0.4)
 
 
+def test_a_minimum_time_agent_is_scored_at_the_control_rate_it_was_trained_at():
+    """MinimumTime-v0's policy_frequency sets how long an action is held: an agent trained at 100 Hz is scored at
+    100 Hz (Traction-v0's scenarios set their own rates, e.g. tab15's 1 kHz, so there the test set's rate holds)."""
+    assert envs.observation_overrides(MINIMUM_TIME, {"policy_frequency": 100})["policy_frequency"] == 100
+    assert envs.observation_overrides(MINIMUM_TIME, {"scenario": "test"})["policy_frequency"] == 500
+    assert "policy_frequency" not in envs.observation_keywords(TRACTION)
+
+
 @pytest.mark.parametrize("env_id", [TRACTION, MINIMUM_TIME])
 def test_every_baseline_refuses_a_slip_target_env(env_id):
     vec = vector(env_id, 1, action_mode="slip_target", **({"scenario": "tab7"} if env_id == MINIMUM_TIME else {}))
