@@ -2,10 +2,9 @@
 # (`action_mode: slip_target`, the env's SRC tracks λ* per axle), the prior map's braking-limit speed at the car in
 # the observation (`braking_limit_feature: true`, the curve the bang-bang baselines switch on), decisions at 100 Hz
 # (`policy_frequency: 100`: each slip command held for 10 ms, 5 physics steps) and the potential-based reward
-# (`reward_shaping: oracle`). At 500 Hz the same agent reached limit ratios of 0.48–0.52 (one seed each) and 0.550 on
-# the leaderboard; at 100 Hz seed 0's periodic evaluations reached 0.81 in 5 minutes (docs/results.md, "Runs of the
-# fourth round"). Below the env's reference controller (bang_bang_estimated, 0.908) on the leaderboard, hence not a
-# default:
+# (`reward_shaping: oracle`). At 500 Hz the same agent scored 0.550 on the leaderboard's `default` set, at 100 Hz
+# 0.699 (3 seeds, 10 minutes a run; docs/results.md, "Runs of the fourth round"): below the env's reference
+# controller (bang_bang_estimated, 0.908), hence not a default:
 #   python train.py --env chassis/MinimumTime-v0 -c configs/experimental/ppo-braking-limit.yml
 
 chassis/MinimumTime-v0:
