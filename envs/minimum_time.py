@@ -764,9 +764,8 @@ class MinimumTimeEnv(TaskEnv):
     `Box(-high, high, (4 + 3A + 11 + B,), float32)`, clipped to the bounds below, A = number of driven
     axles as in the action, B = 1 with `braking_limit_feature=True`, else 0. What the car's sensors give
     (optional Gaussian noise on speeds and acceleration), the targets and the prior map ahead; never the true
-    road. The blocks in vector
-    order (an entry is the physical value divided by its scaling; `env.observation_layout.decode(obs)`
-    gives the values back by name):
+    road. The blocks in vector order (an entry is the physical value divided by its scaling;
+    `env.observation_layout.decode(obs)` gives the values back by name):
 
     | Observation | Name | Width | Unit | Scaling | Bound |
     |---|---|---|---|---|---|
