@@ -18,14 +18,22 @@ import yaml
 #: The search space per algorithm: what matters most for these envs' fast, continuous dynamics
 #: (learning rate, horizon, batch, exploration width, network size). Values are rl-zoo keys.
 NET_ARCHS = ("[64, 64]", "[128, 128]", "[256, 256]")
+GAMMAS = (0.95, 0.98, 0.99, 0.995)
 
 
-def space(algo: str) -> dict[str, Any]:
+def gammas(base_gamma: float | None) -> list[float]:
+    """The discounts searched: GAMMAS and the base block's own, which a search can always keep (a 500 Hz
+    block's 0.999, a horizon of 2 s, is outside GAMMAS; adding it only where it is missing leaves the
+    searches of other blocks as they were)."""
+    return sorted({*GAMMAS, float(base_gamma)}) if base_gamma is not None else list(GAMMAS)
+
+
+def space(algo: str, base_gamma: float | None = None) -> dict[str, Any]:
     from ray import tune
 
     common = {
         "learning_rate": tune.loguniform(1e-5, 3e-3),
-        "gamma": tune.choice([0.95, 0.98, 0.99, 0.995]),
+        "gamma": tune.choice(gammas(base_gamma)),
         "net_arch": tune.choice(list(NET_ARCHS)),
         "log_std_init": tune.uniform(-2.0, 1.0),
     }
@@ -109,6 +117,7 @@ def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     from train import EVAL_SEED
 
     init_ray(args.address)
+    base = load_hyperparams(args.algo, args.env, args.conf_file)
     setup = {
         "env": args.env,
         "algo": args.algo,
@@ -122,7 +131,7 @@ def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     started = time.time()
     tuner = tune.Tuner(
         search_trainable,
-        param_space={"setup": setup, "sample": space(args.algo)},
+        param_space={"setup": setup, "sample": space(args.algo, base.get("gamma"))},
         tune_config=tune.TuneConfig(
             metric="score",
             mode="max",
@@ -137,14 +146,14 @@ def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     )
     results = tuner.fit()
     best = results.get_best_result()
-    entry = entry_with(load_hyperparams(args.algo, args.env, args.conf_file), best.config["sample"])
+    entry = entry_with(base, best.config["sample"])
     entry["n_timesteps"] = float(args.timesteps)
     samples = sorted(
         (r.metrics.get("score", float("nan")) for r in results if r.metrics), key=lambda s: -s if np.isfinite(s) else 0
     )
-    base = f" -c {args.conf_file}" if args.conf_file else ""
+    conf_flag = f" -c {args.conf_file}" if args.conf_file else ""
     header = (
-        f"# leaderboard.py tune --env {args.env} --algo {args.algo}{base} --trials {args.trials}"
+        f"# leaderboard.py tune --env {args.env} --algo {args.algo}{conf_flag} --trials {args.trials}"
         f" --timesteps {args.timesteps}"
         f"\n# best mean score {best.metrics['score']:.4f} on {args.eval_episodes} evaluation episodes (seed "
         f"{EVAL_SEED}…); all samples: {', '.join(f'{s:.3f}' for s in samples)}; {time.time() - started:.0f} s\n"

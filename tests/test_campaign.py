@@ -70,6 +70,17 @@ def test_the_search_space_maps_to_rl_zoo_entries():
     assert {"n_steps", "clip_range", "gae_lambda"} <= set(space("ppo")) and "tau" in space("sac")
 
 
+def test_the_search_can_keep_the_base_blocks_discount():
+    """A 500 Hz block's γ 0.999 is outside the searched discounts: the space adds it; others are unchanged."""
+    from agents.sb3 import load_hyperparams
+    from agents.search import GAMMAS, space
+
+    base = load_hyperparams("ppo", "chassis/MinimumTime-v0", str(ROOT / "configs/experimental/ppo-shaped.yml"))
+    assert base["gamma"] == 0.999
+    assert space("ppo", base["gamma"])["gamma"].categories == [*GAMMAS, 0.999]
+    assert space("sac", 0.99)["gamma"].categories == list(GAMMAS) == space("ppo")["gamma"].categories
+
+
 def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
     """The samples override the entry of the file given with -c (here the slip-target block, whose env_kwargs the
     written block keeps)."""
