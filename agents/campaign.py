@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.suite import EnvPlan, Suite, TestSet, algo_parts
+from agents.suite import AgentVariant, EnvPlan, Suite, TestSet, algo_parts
 
 #: What every Ray worker of the campaign runs with: one thread per torch process (two torch
 #: processes with default threading slow each other several times on a small machine).
@@ -100,13 +100,16 @@ class Trial:
 def trials_of(suite: Suite) -> list[Trial]:
     trials = []
     for plan in suite.envs:
-        shared = (plan.timesteps, plan.time_budget)
         rest = (plan.n_envs, plan.eval_freq, plan.checkpoint_freq, plan.residual_scale)
-        agents = [(algo, {}, "", None) for algo in plan.algos]
-        agents += [(v.algo, v.env_kwargs, v.label, v.conf_file) for v in plan.agents]
-        for algo, own_kwargs, label, conf_file in agents:
-            kwargs = {**plan.env_kwargs, **own_kwargs}
-            trials += [Trial(plan.env_id, algo, seed, *shared, kwargs, *rest, label, conf_file) for seed in plan.seeds]
+        agents = [AgentVariant("", algo) for algo in plan.algos] + list(plan.agents)
+        for agent in agents:
+            timesteps = plan.timesteps if agent.timesteps is None else agent.timesteps
+            budget = plan.time_budget if agent.time_budget is None else agent.time_budget
+            kwargs = {**plan.env_kwargs, **agent.env_kwargs}
+            trials += [
+                Trial(plan.env_id, agent.algo, seed, timesteps, budget, kwargs, *rest, agent.label, agent.conf_file)
+                for seed in plan.seeds
+            ]
     return trials
 
 

@@ -5,7 +5,8 @@
       chassis/Traction-v0:
         algos: [ppo, sac]          # ppo_lstm, tqc, crossq; residual:<baseline> (a PPO residual on it)
         agents:                    # optional: labelled variants, trained and scored beside the algos
-          ppo_slip_target: {algo: ppo, env_kwargs: {action_mode: slip_target}, conf_file: configs/ppo.yml}
+          ppo_slip_target: {algo: ppo, env_kwargs: {action_mode: slip_target}, conf_file: configs/ppo.yml,
+                            time_budget: 600}
         seeds: [0, 1, 2]
         timesteps: 1200000         # and/or time_budget: seconds per training run
         env_kwargs: {}             # training env keywords
@@ -20,7 +21,9 @@ evaluation every N timesteps: the learning curve and the best model, default 50 
 `residual_scale` (the range of a residual agent's correction, train.py's --residual-scale, default 0.1).
 An `agents` entry names a variant by its label (letters, digits, `_`, `-`, `.`; not an algo's or a baseline's
 name): its `algo` (as in `algos`), its training env keywords on top of the env's `env_kwargs` (an action mode, a
-reward option), and optionally its hyperparameter file (train.py's --conf-file). `algos` may then be empty.
+reward option), and optionally its hyperparameter file (train.py's --conf-file) and its own `timesteps` and/or
+`time_budget` (each replacing the env's for its runs: an agent that learns more slowly than the others of its env).
+`algos` may then be empty.
 """
 
 from __future__ import annotations
@@ -50,7 +53,7 @@ ENV_KEYS = {
     "residual_scale",
 }
 TEST_SET_KEYS = {"episodes", "seed", "env_kwargs"}
-AGENT_KEYS = {"algo", "env_kwargs", "conf_file"}
+AGENT_KEYS = {"algo", "env_kwargs", "conf_file", "timesteps", "time_budget"}
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 LABEL_CHARACTERS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
 SUITE_KEYS = {"name", "description", "envs"}
@@ -70,12 +73,15 @@ class TestSet:
 
 @dataclass(frozen=True)
 class AgentVariant:
-    """A labelled learned agent of an env plan: its algo, its own training env keywords and config file."""
+    """A labelled learned agent of an env plan: its algo, its own training env keywords and config file, and its
+    own training budget (None: the env plan's)."""
 
     label: str
     algo: str
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     conf_file: str | None = None
+    timesteps: int | None = None
+    time_budget: float | None = None
 
 
 @dataclass(frozen=True)
@@ -196,7 +202,8 @@ def _check_agents(
         _check_config(here, env_id, algo, conf_file)
         own = _check_kwargs(here, env_id, spec.get("env_kwargs"))
         _check_kwargs(here, env_id, {**base_kwargs, **own})  # valid together with the env's keywords
-        variants.append(AgentVariant(label, algo, own, conf_file))
+        timesteps, budget = _budget(here, spec)
+        variants.append(AgentVariant(label, algo, own, conf_file, timesteps, budget))
     return tuple(variants)
 
 
@@ -280,13 +287,9 @@ def parse_env(env_id: str, entry: Any) -> EnvPlan:
     if env_id not in envs.ENVIRONMENTS:
         raise SuiteError(f"{where}: unknown env; choose from {list(envs.ENVIRONMENTS)}")
     _check_keys(where, entry, ENV_KEYS)
-    timesteps, budget = entry.get("timesteps"), entry.get("time_budget")
+    timesteps, budget = _budget(where, entry)
     if timesteps is None and budget is None:
         raise SuiteError(f"{where}: give timesteps, time_budget or both")
-    if timesteps is not None and not (_is_int(timesteps) and timesteps >= 1):
-        raise SuiteError(f"{where}: timesteps must be a positive integer, got {timesteps!r}")
-    if budget is not None and not _positive(budget):
-        raise SuiteError(f"{where}: time_budget must be a positive number of seconds, got {budget!r}")
     algos = _check_algos(where, env_id, entry.get("algos", [] if "agents" in entry else ["ppo"]), "agents" in entry)
     env_kwargs = _check_kwargs(where, env_id, entry.get("env_kwargs"))
     return EnvPlan(
@@ -295,7 +298,7 @@ def parse_env(env_id: str, entry: Any) -> EnvPlan:
         agents=_check_agents(where, env_id, entry.get("agents"), algos, env_kwargs),
         seeds=_check_seeds(where, entry.get("seeds", [0])),
         timesteps=timesteps,
-        time_budget=None if budget is None else float(budget),
+        time_budget=budget,
         env_kwargs=env_kwargs,
         baselines=_check_baselines(where, env_id, entry.get("baselines", "all")),
         test_sets=_check_test_sets(where, env_id, entry.get("test_sets")),
@@ -304,6 +307,16 @@ def parse_env(env_id: str, entry: Any) -> EnvPlan:
         checkpoint_freq=_count(where, "checkpoint_freq", entry.get("checkpoint_freq"), 50_000),
         residual_scale=_scale(where, entry.get("residual_scale", 0.1)),
     )
+
+
+def _budget(where: str, entry: dict[str, Any]) -> tuple[int | None, float | None]:
+    """(timesteps, time_budget) of an env or agent entry, each None where it gives none."""
+    timesteps, budget = entry.get("timesteps"), entry.get("time_budget")
+    if timesteps is not None and not (_is_int(timesteps) and timesteps >= 1):
+        raise SuiteError(f"{where}: timesteps must be a positive integer, got {timesteps!r}")
+    if budget is not None and not _positive(budget):
+        raise SuiteError(f"{where}: time_budget must be a positive number of seconds, got {budget!r}")
+    return timesteps, None if budget is None else float(budget)
 
 
 def _scale(where: str, value: Any) -> float:

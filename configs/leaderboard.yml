@@ -9,9 +9,10 @@
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s on Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
 # beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
-# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0, whose agents
-# still improve at 7 minutes; 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14
-# minutes found no better checkpoint). The 33 runs and the scoring take about 100 minutes there.
+# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0's PPO and SAC;
+# 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps;
+# 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better
+# checkpoint). The 33 runs and the scoring take about 110 minutes there.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -51,7 +52,7 @@ envs:
   chassis/PreviewSuspension-v0:
     algos: [ppo, sac]
     agents:
-      ppo_damping_force: {algo: ppo, conf_file: configs/ppo-damping-force.yml}
+      ppo_damping_force: {algo: ppo, conf_file: configs/ppo-damping-force.yml, timesteps: 7200000, time_budget: 840}
     eval_freq: 400000
     seeds: [0, 1, 2]
     timesteps: 3600000

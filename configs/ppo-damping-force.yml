@@ -5,11 +5,12 @@
 # policy (F* = −c_sky·v_body), where in the current mode it is a quotient the network must learn to divide.
 # The rest is configs/ppo.yml's block (the relative reward, GAE λ 0.99) with a smaller initial exploration:
 # skyhook uses about ±16 % of the force range on `default`, so std e^-2 ≈ 0.14 (2 kN) instead of e^-1.
+# 7.2 M timesteps: the periodic evaluations rise until 5–6 M (14 minutes on 2 cores, two runs at a time).
 # docs/results.md ("Learned agents: what was tried") records the runs.
 
 chassis/PreviewSuspension-v0:
   n_envs: 64
-  n_timesteps: !!float 3.6e6
+  n_timesteps: !!float 7.2e6
   policy: MlpPolicy
   env_kwargs: {reward_relative_to_passive: true, action_mode: damping_force, sensing_features: true}
   normalize: "{'norm_obs': True, 'norm_reward': False}"

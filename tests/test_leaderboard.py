@@ -67,6 +67,11 @@ def _with(path: list[str], value) -> dict:
             _with(["envs", "chassis/Traction-v0", "agents"], {"x": {"algo": "ppo", "env_kwargs": {"surface": "lava"}}}),
             "unknown surface",
         ),
+        (
+            _with(["envs", "chassis/Traction-v0", "agents"], {"x": {"algo": "ppo", "time_budget": 0}}),
+            "time_budget must",
+        ),
+        (_with(["envs", "chassis/Traction-v0", "agents"], {"x": {"algo": "ppo", "timesteps": 1.5}}), "timesteps must"),
     ],
 )
 def test_a_bad_suite_is_one_line_naming_the_problem(data, message):
@@ -172,3 +177,14 @@ def test_an_agent_variant_trains_with_its_own_keywords_and_is_scored_under_its_l
     assert argv[argv.index("--conf-file") + 1] == str(conf.resolve())
     assert "action_rate_weight:0.1" in argv and "duration:0.5" in argv and "--conf-file" not in train_argv(plain, out)
     assert variant.log_folder(out) != plain.log_folder(out) and "ppo_smooth" in variant.name
+
+
+def test_an_agent_variant_may_have_its_own_budget():
+    """A variant's timesteps and time_budget replace the env's for its runs only; a key it leaves out is the env's."""
+    data = _with(["envs", "chassis/Traction-v0", "time_budget"], 60)
+    data["envs"]["chassis/Traction-v0"]["agents"] = {"slow": {"algo": "ppo", "time_budget": 120}}
+    plain, variant = trials_of(parse_suite(data))
+    assert (plain.timesteps, plain.time_budget) == (1024, 60.0)
+    assert (variant.timesteps, variant.time_budget) == (1024, 120.0)
+    argv = train_argv(variant, Path("out"))
+    assert argv[argv.index("--time-budget") + 1] == "120.0" and argv[argv.index("-n") + 1] == "1024"
