@@ -156,7 +156,7 @@ def tune_command(args: argparse.Namespace) -> int:
         raise CliError("--trials, --timesteps and --eval-episodes must be >= 1")
     out = Path(args.out) if args.out else Path("results") / "tune" / f"{args.algo}_{args.env.replace('/', '_')}.yml"
     check_output_folder(out.parent, "--out")
-    best = search(args, out)
+    best = search(args, entry, out)
     print(yaml.safe_dump(best, sort_keys=False))
     return 0
 

@@ -12,8 +12,8 @@ The output folder holds the campaign's whole state, so a rerun of the same comma
                                                  of the envs and baselines)
 
 A trial whose record says finished with the same spec, trained with the hyperparameters its config file
-holds today, is skipped; one whose config block changed is trained again from scratch; one that was
-interrupted (its worker killed, the machine stopped) resumes from its last checkpoint; a scoring whose
+holds today, is skipped; one whose config block or spec (a budget) changed is trained again from scratch; one
+that was interrupted (its worker killed, the machine stopped) resumes from its last checkpoint; a scoring whose
 fingerprint matches is not rerun.
 """
 
@@ -147,6 +147,15 @@ def trained_with_current_config(trial: Trial, out: Path) -> bool:
     return run.get("hyperparams") == hyperparams and run.get("env_kwargs") == env_kwargs
 
 
+def trains_afresh(trial: Trial, out: Path) -> bool:
+    """The trial's run folder is not continued: it was trained with another config block, or it finished under
+    another spec (a new budget: continuing a finished run trains another agent than a fresh run with that budget
+    would, and its record would count only the added time). An interrupted run (no finished record) resumes."""
+    record = read_record(trial.record_path(out))
+    finished_otherwise = bool(record and record.get("status") == "finished" and record.get("spec") != trial.spec())
+    return finished_otherwise or not trained_with_current_config(trial, out)
+
+
 def write_text(path: Path, text: str) -> None:
     """`text` into `path` atomically (temp file + rename), creating its folder."""
     from agents.sb3 import atomic_write
@@ -186,7 +195,7 @@ def run_trial(trial: Trial, out: Path) -> dict[str, Any]:
     import train
 
     torch_threads()
-    if trial.run_dir(out).exists() and not trained_with_current_config(trial, out):  # its config changed
+    if trial.run_dir(out).exists() and trains_afresh(trial, out):
         import shutil
 
         shutil.rmtree(trial.run_dir(out))

@@ -107,17 +107,17 @@ def sample_score(setup: dict[str, Any], sample: dict[str, Any], folder: Path) ->
     return float(np.mean(values)) if np.isfinite(values).all() else float("-inf")
 
 
-def search(args: argparse.Namespace, out: Path) -> dict[str, Any]:
-    """Run the search; write and return the best entry as {env_id: hyperparameters}."""
+def search(args: argparse.Namespace, base: dict[str, Any], out: Path) -> dict[str, Any]:
+    """Run the search over the env's entry `base` (what load_hyperparams gives for args); write and return the
+    best entry as {env_id: hyperparameters}."""
     from ray import tune
     from ray.tune.search.optuna import OptunaSearch
 
     from agents.campaign import init_ray
-    from agents.sb3 import atomic_write, load_hyperparams
+    from agents.sb3 import atomic_write
     from train import EVAL_SEED
 
     init_ray(args.address)
-    base = load_hyperparams(args.algo, args.env, args.conf_file)
     setup = {
         "env": args.env,
         "algo": args.algo,

@@ -186,7 +186,7 @@ def _check_agents(
     if value is None:
         return ()
     if not (isinstance(value, dict) and value):
-        raise SuiteError(f"{where}: agents must be a non-empty mapping label → {{algo, env_kwargs, conf_file}}")
+        raise SuiteError(f"{where}: agents must be a non-empty mapping label → {{{', '.join(sorted(AGENT_KEYS))}}}")
     variants = []
     for label, spec in value.items():
         here = f"{where}.agents.{label}"

@@ -5,7 +5,8 @@
 # policy (F* = −c_sky·v_body), where in the current mode it is a quotient the network must learn to divide.
 # The rest is configs/ppo.yml's block (the relative reward, GAE λ 0.99) with a smaller initial exploration:
 # skyhook uses about ±16 % of the force range on `default`, so std e^-2 ≈ 0.14 (2 kN) instead of e^-1.
-# 7.2 M timesteps: the periodic evaluations rise until 5–6 M (14 minutes on 2 cores, two runs at a time).
+# 7.2 M timesteps: the periodic evaluations rise until 5–6 M (about 8 minutes two at a time on the idle 2-core
+# development machine; the standard suite caps a run at 840 s).
 # docs/results.md ("Learned agents: what was tried") records the runs.
 
 chassis/PreviewSuspension-v0:

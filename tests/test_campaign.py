@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 
 from agents.campaign import Trial, read_record, trials_of
@@ -79,6 +80,33 @@ def test_the_search_can_keep_the_base_blocks_discount():
     assert base["gamma"] == 0.999
     assert space("ppo", base["gamma"])["gamma"].categories == [*GAMMAS, 0.999]
     assert space("sac", 0.99)["gamma"].categories == list(GAMMAS) == space("ppo")["gamma"].categories
+
+
+def test_tune_samples_from_the_space_of_its_base_block(tmp_path, monkeypatch):
+    """search() hands Tune the space with the -c block's γ (0.999) among the discounts (Ray is not started)."""
+    import argparse
+
+    from ray import tune
+
+    import agents.campaign
+    from agents.sb3 import load_hyperparams
+    from agents.search import search
+
+    class Handed(Exception):
+        pass
+
+    def tuner(trainable, param_space, **options):
+        raise Handed(param_space)
+
+    monkeypatch.setattr(agents.campaign, "init_ray", lambda address: None)
+    monkeypatch.setattr(tune, "Tuner", tuner)
+    conf = str(ROOT / "configs/experimental/ppo-shaped.yml")
+    args = argparse.Namespace(env="chassis/MinimumTime-v0", algo="ppo", conf_file=conf, timesteps=1, time_budget=None)
+    args.__dict__.update(eval_episodes=1, seed=0, trials=1, address=None, progress=False)
+    with pytest.raises(Handed) as handed:
+        search(args, load_hyperparams("ppo", args.env, conf), tmp_path / "best.yml")
+    space = handed.value.args[0]
+    assert 0.999 in space["sample"]["gamma"].categories and space["setup"]["conf_file"] == conf
 
 
 def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
@@ -164,3 +192,32 @@ def test_a_trial_whose_config_block_changed_is_not_finished_and_trains_again(tmp
     assert is_finished(trial, out)
     conf.write_text(conf.read_text().replace("n_steps: 128", "n_steps: 256"))
     assert not is_finished(trial, out)  # the agent was trained with n_steps 128: it is trained again
+
+
+def test_a_finished_trial_whose_budget_changed_trains_afresh(tmp_path, monkeypatch):
+    """A finished run is not continued under a new budget (that would train another agent than a fresh run); an
+    interrupted one (no finished record) resumes from its checkpoint."""
+    import dataclasses
+
+    import train
+    from agents.campaign import current_hyperparams, run_trial, write_yaml
+
+    trial = Trial("chassis/Traction-v0", "ppo", 0, 2048, None, {"duration": 0.5}, 8, 10, 10)
+    out = tmp_path / "out"
+    argvs = []
+    monkeypatch.setattr(train, "main", lambda argv: argvs.append(argv) or 0)
+    hyperparams, env_kwargs = current_hyperparams(trial)
+
+    def checkpointed_run(record_spec):
+        write_yaml(trial.run_dir(out) / "config.yml", {"hyperparams": hyperparams, "env_kwargs": env_kwargs})
+        (trial.run_dir(out) / "model.zip").write_bytes(b"checkpoint")
+        if record_spec is not None:
+            write_yaml(trial.record_path(out), {"status": "finished", "spec": record_spec})
+
+    checkpointed_run(dataclasses.replace(trial, timesteps=1024).spec())  # finished at 1024 timesteps
+    run_trial(trial, out)
+    assert "--resume" not in argvs[-1] and not trial.run_dir(out).exists()
+    trial.record_path(out).unlink()
+    checkpointed_run(None)  # interrupted
+    run_trial(trial, out)
+    assert argvs[-1][:2] == ["--resume", str(trial.run_dir(out))]

@@ -182,9 +182,13 @@ def test_an_agent_variant_trains_with_its_own_keywords_and_is_scored_under_its_l
 def test_an_agent_variant_may_have_its_own_budget():
     """A variant's timesteps and time_budget replace the env's for its runs only; a key it leaves out is the env's."""
     data = _with(["envs", "chassis/Traction-v0", "time_budget"], 60)
-    data["envs"]["chassis/Traction-v0"]["agents"] = {"slow": {"algo": "ppo", "time_budget": 120}}
-    plain, variant = trials_of(parse_suite(data))
+    data["envs"]["chassis/Traction-v0"]["agents"] = {
+        "slow": {"algo": "ppo", "time_budget": 120},
+        "long": {"algo": "ppo", "timesteps": 2048},
+    }
+    plain, slow, long = trials_of(parse_suite(data))
     assert (plain.timesteps, plain.time_budget) == (1024, 60.0)
-    assert (variant.timesteps, variant.time_budget) == (1024, 120.0)
-    argv = train_argv(variant, Path("out"))
-    assert argv[argv.index("--time-budget") + 1] == "120.0" and argv[argv.index("-n") + 1] == "1024"
+    assert (slow.timesteps, slow.time_budget) == (1024, 120.0) and (long.timesteps, long.time_budget) == (2048, 60.0)
+    for trial, budget, timesteps in ((slow, "120.0", "1024"), (long, "60.0", "2048")):
+        argv = train_argv(trial, Path("out"))
+        assert argv[argv.index("--time-budget") + 1] == budget and argv[argv.index("-n") + 1] == timesteps
