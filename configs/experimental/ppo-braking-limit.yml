@@ -4,10 +4,10 @@
 # (`policy_frequency: 100`: each slip command held for 10 ms, 5 physics steps) and the potential-based reward
 # (`reward_shaping: oracle`), with the terminal speed error charged 3 s per m/s (`speed_weight: 3`): the metric
 # fails a finish more than 0.3 m/s off Vf, and with the default 1 s per m/s the agent's failures were nearly all
-# overspeeds; charged 3 s it brakes with a margin (more successes, on the held-out `test` set above all, at some
-# time). At 500 Hz the agent without it scored 0.550 on the leaderboard's `default` set, at 100 Hz 0.699 (3 seeds,
-# 10 minutes a run; docs/results.md, "Runs of the fourth round" and after): below the env's reference controller
-# (bang_bang_estimated, 0.908), hence not a default:
+# overspeeds; charged 3 s it brakes with a margin (more successes, on the held-out `test` set above all, at a cost
+# in time). On the leaderboard (3 seeds, 10 minutes a run) 0.703 on `default` and 0.401 on `test`; without it 0.699
+# and 0.184 at 100 Hz, 0.550 and 0.114 at 500 Hz (docs/results.md, "Runs of the fourth round" and the fifth): below
+# the env's reference controller (bang_bang_estimated, 0.908 and 0.598), hence not a default:
 #   python train.py --env chassis/MinimumTime-v0 -c configs/experimental/ppo-braking-limit.yml
 
 chassis/MinimumTime-v0:
