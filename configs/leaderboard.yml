@@ -9,10 +9,10 @@
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s on Cornering-v0; 300 s on TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
 # beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
-# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in about 6 minutes) and PreviewSuspension-v0's PPO and SAC;
+# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps;
 # 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better
-# checkpoint). The 33 runs and the scoring take about 110 minutes there.
+# checkpoint). The 33 runs and the scoring take 70–120 minutes there, by the machine's speed on the day.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
