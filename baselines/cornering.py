@@ -12,17 +12,9 @@ every wheel; they differ only in each wheel's slip target:
 * `lambda_method_dyc`: the λ-Method's targets shifted left/right by a direct yaw-moment control
   (Kamachi-Walters 2006; `LambdaMethodDYC`), the moment from a yaw-rate reference on the path.
 
-Steering (Stanley-type with curvature feedforward): δ* = L κ(s + d_ff) − k_ψ e_c
-− atan(k_e e_f / V) + k_r (V κ − r), with e_c = e_ψ + atan(v_y/v_x) the course error (the
-heading error plus the sideslip: the velocity's direction against the lane's), e_f = e_y +
-l_f sin e_c the front axle's lateral offset, V the speed and r the yaw rate, all from the
-observation.
-
-SRC per wheel: V_w* = |V_i|/(1 − λ*) (driving) or |V_i|(1 + λ*) (braking) with |V_i| the
-wheel's contact speed from the measured body velocities, yaw rate and steering angle (the
-plant's own kinematics, `envs.core.vehicles.planar.wheel_kinematics`), PI with a double pole at ω_n
-(15 rad/s, the thesis' simulations) on the wheel and its quarter of the car's mass
-(`envs.core.control.slip_control.src_gains`); the step is the core's `src_torque`.
+Steering (Stanley-type with curvature feedforward, `envs.core.control.cornering.PathFollower`) and SRC per wheel
+(`WheelSlipControl`: PI with a double pole at ω_n, 15 rad/s as in the thesis' simulations, on the measured contact
+speeds) are the core's, shared with Cornering-v0's `slip_target` action modes; both read only the observation.
 """
 
 from __future__ import annotations
@@ -33,18 +25,15 @@ from typing import Any
 import numpy as np
 
 from envs.core.constants import GRAVITY
-from envs.core.control.slip_control import src_gains, src_torque
+from envs.core.control.cornering import (
+    PathFollower,
+    PathFollowerGains,
+    WheelSlipControl,
+    course_error,
+    preview_weights,
+)
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle
-from envs.core.vehicles.planar import PlanarGeometry, normal_loads, wheel_kinematics
-
-#: Wheel → axle (FL, FR front; RL, RR rear).
-AXLE_OF_WHEEL = np.array([0, 0, 1, 1])
-
-
-def course_error(signals: dict[str, np.ndarray]) -> np.ndarray:
-    """e_c [rad] (N,): the course (velocity direction) relative to the lane, heading error plus sideslip."""
-    vx, vy = signals["forward_velocity"], signals["lateral_velocity"]
-    return signals["heading_error"] + np.arctan2(vy, np.maximum(vx, 0.1))
+from envs.core.vehicles.planar import PlanarGeometry, normal_loads
 
 
 class Conventional:
@@ -85,21 +74,13 @@ class Conventional:
         self.lambda_p0 = float(config["lambda_p0"] if lambda_p0 is None else lambda_p0)
         if not 0.0 < self.lambda_p0 < 0.9:
             raise ValueError(f"lambda_p0={lambda_p0!r} is invalid: expected a slip ratio in (0, 0.9)")
-        self.kp, self.ki = src_gains(vehicle, AXLE_OF_WHEEL, self.lambda_p0, natural_frequency, damping, 4)
-        self.gains = (lateral_gain, heading_gain, yaw_rate_gain)
+        self.slip_control = WheelSlipControl.of(vehicle, self.lambda_p0, natural_frequency, damping, self.dt)
         self.angle_max = config["steer_angle_max"]
         self.preview = np.asarray(config["preview_distances"])
-        distance = vehicle.l_front if feedforward_distance is None else float(feedforward_distance)
-        # Linear interpolation weights of a point among the preview points: the feedforward's
-        # and the CG's (the lane curvature now, for the yaw-rate reference).
-        self.feedforward_weights = self._weights(distance)
-        self.current_weights = self._weights(0.0)
+        gains = PathFollowerGains(lateral_gain, heading_gain, yaw_rate_gain)
+        self.path_follower = PathFollower.of(vehicle, self.preview, gains, feedforward_distance)
+        self.current_weights = self.path_follower.current_weights  # κ at the CG
         self.integral = np.zeros((0, 4))
-
-    def _weights(self, distance: float) -> np.ndarray:
-        return np.array(
-            [np.interp(distance, self.preview, np.eye(len(self.preview))[j]) for j in range(len(self.preview))]
-        )
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
         self.integral = np.zeros((num_envs, 4))
@@ -111,43 +92,14 @@ class Conventional:
         """λ* per wheel (N, 4): ±λp0 everywhere (`signals`: the observation decoded by name)."""
         return np.repeat(signals["direction"][:, None] * self.lambda_p0, 4, axis=1)
 
-    def steering(self, signals: dict[str, np.ndarray]) -> np.ndarray:
-        """Steering command δ* [rad] (N,)."""
-        lateral_gain, heading_gain, yaw_rate_gain = self.gains
-        vx, vy = signals["forward_velocity"], signals["lateral_velocity"]
-        curvature = signals["curvature_preview"] @ self.feedforward_weights
-        speed = np.maximum(np.hypot(vx, vy), 1.0)
-        error = course_error(signals)
-        front_offset = signals["lateral_offset"] + self.car.l_front * np.sin(error)
-        feedback = -heading_gain * error - np.arctan(lateral_gain * front_offset / speed)
-        yaw_rate_error = speed * (signals["curvature_preview"] @ self.current_weights) - signals["yaw_rate"]
-        return self.car.wheelbase * curvature + feedback + yaw_rate_gain * yaw_rate_error
-
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         return self.command(self.observation.decode(obs))
 
     def command(self, signals: dict[str, np.ndarray]) -> np.ndarray:
         """The action (N, 5) from the decoded observation: SRC torques on λ*, steering."""
-        _, contact_speed, _, _ = wheel_kinematics(
-            signals["forward_velocity"],
-            signals["lateral_velocity"],
-            signals["yaw_rate"],
-            signals["steer"],
-            self.geometry,
-        )
-        torque_max = np.maximum(self.geometry.torque_max, 1e-9)
-        torque, self.integral = src_torque(
-            contact_speed,
-            signals["wheel_speed"],
-            self.slip_targets(signals),
-            self.integral,
-            self.kp,
-            self.ki,
-            self.dt,
-            torque_max,
-        )
-        steer = np.clip(self.steering(signals) / self.angle_max, -1.0, 1.0)
-        return np.concatenate([torque / torque_max, steer[:, None]], axis=1)
+        torque, self.integral = self.slip_control.torque(signals, self.slip_targets(signals), self.integral)
+        steer = np.clip(self.path_follower.steer(signals) / self.angle_max, -1.0, 1.0)
+        return np.concatenate([torque, steer[:, None]], axis=1)
 
 
 class LambdaMethod(Conventional):
@@ -281,7 +233,7 @@ class LambdaMethodDYC(LambdaMethod):
         self.integral_max = self.track_width * 2 * static_load * slip_stiffness * max(slip_shift_max, 1e-9)
         distance = self.preview[1] - self.preview[0] if len(self.preview) > 1 else 1.0
         self.slope_weights = (
-            (self._weights(float(self.preview[1])) - self.current_weights) / distance
+            (preview_weights(float(self.preview[1]), self.preview) - self.current_weights) / distance
             if len(self.preview) > 1
             else np.zeros(len(self.preview))
         )

@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
+from envs.car import ACTION_VALIDATORS as CAR_ACTION_VALIDATORS
 from envs.config import (
     CAR_DOC,
     VEHICLE_DEFAULTS,
@@ -28,6 +29,7 @@ from envs.config import (
 from envs.core import rng
 from envs.core.batch import BatchState, batch_field
 from envs.core.constants import GRAVITY
+from envs.core.control.cornering import PathFollower, WheelSlipControl
 from envs.core.limits.cornering import arc_limit, path_acceleration
 from envs.core.roads.track import build_track, curvature_at, lane_coordinates, mu_at
 from envs.core.tires.combined_slip import TIRE_MODELS, TireParams, workload
@@ -71,6 +73,15 @@ MIN_ENTRY_ACCEL = 0.2
 #: The kinematic steering of the tightest arc, wheelbase/R, may use at most this share of the
 #: steering range (the steady start must be reachable).
 MAX_ENTRY_STEER = 0.8
+#: What an action commands (keyword `action_mode`, like highway-env's action types): "torque" (the default) the
+#: four wheel torques and the steering angle; "slip_target" each wheel's slip ratio λ*_i = a_i·`slip_target_max`,
+#: tracked by the env's inner SRC loop (the baselines' `WheelSlipControl`), and the steering angle;
+#: "slip_target_path_following" the four slip ratios only, the env's path follower (the baselines' steering
+#: law, `PathFollower`) steering: the λ-Method's own question, which slip per wheel, left to the learner.
+ACTION_MODES = ("torque", "slip_target", "slip_target_path_following")
+#: The keywords that set what an action means: an agent is scored on an env built with the values it was trained
+#: with (`envs.observation_keywords`).
+ACTION_KEYWORDS = ("action_mode", "slip_target_max", "slip_control_natural_frequency")
 METRICS = (
     "mean_long_accel",
     "exit_speed",
@@ -132,7 +143,7 @@ OBSERVATION = ObservationLayout(
         Block("slip", "slip ratios from the measured speeds (eq. 2-15)", "–", 1.0, 1.0, 4),
         Block("slip_angle", "slip angles from the measured velocities, yaw rate, δ", "rad", SLIP_ANGLE_SCALE, 5.0, 4),
         Block("direction", "scenario direction: +1 traction, −1 braking", "–", 1.0, 1.0),
-        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0, 5),
+        Block("previous_action", "previous wheel commands (clipped) and steering command / δ_max", "–", 1.0, 1.0, 5),
     ),
     sizes={"K": ("preview_distances",), "δ_max": ("steer_angle_max",), "(w/2)": ("lane_width",)},
 )
@@ -172,6 +183,9 @@ def default_config() -> dict[str, Any]:
         "accel_weight": 1.0,
         "lateral_weight": 1.0,
         "off_road_penalty": 2.0,
+        "action_mode": "torque",
+        "slip_target_max": 0.4,
+        "slip_control_natural_frequency": 15.0,
     }
 
 
@@ -237,6 +251,9 @@ VALIDATORS: dict[str, Validator] = {
     "accel_weight": number(0.0, 1e3),
     "lateral_weight": number(0.0, 1e3),
     "off_road_penalty": number(0.0, 1e6),
+    "action_mode": choice(ACTION_MODES),
+    "slip_target_max": CAR_ACTION_VALIDATORS["slip_target_max"],
+    "slip_control_natural_frequency": CAR_ACTION_VALIDATORS["slip_control_natural_frequency"],
 }
 
 
@@ -287,11 +304,13 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
 
 @dataclass
 class Episode(BatchState):
-    """Per-episode state besides the car's and the corner's: the last command, the last step's
-    tire workloads (FL, FR, RL, RR), the metrics' running sums and peaks, and the section's end
-    (time, speed and arc length from the arc's start; the end speed starts at the entry speed)."""
+    """Per-episode state besides the car's and the corner's: the last command, the inner slip loop's
+    integrator (slip-target modes), the last step's tire workloads (FL, FR, RL, RR), the metrics' running sums
+    and peaks, and the section's end (time, speed and arc length from the arc's start; the end speed starts at
+    the entry speed)."""
 
     previous_action: np.ndarray = batch_field((5,))
+    slip_integral: np.ndarray = batch_field((4,))
     workload: np.ndarray = batch_field((4,))
     workload_sum: np.ndarray = batch_field((4,))
     max_lateral: np.ndarray = batch_field()
@@ -354,7 +373,15 @@ class CorneringTask(StagedTask):
             K=len(self.preview), **{"δ_max": self.steering.angle_max, "(w/2)": self.half_width}
         )
         self.obs = self.observation_layout.zeros(num_envs)
-        self.single_action_space = spaces.Box(-1.0, 1.0, (5,), np.float32)
+        self.action_mode = config["action_mode"]
+        self.agent_steers = self.action_mode != "slip_target_path_following"
+        if self.action_mode != "torque":
+            # The baselines' loops with their defaults (ζ = 1, the path follower's tuned gains).
+            self.slip_target_max = config["slip_target_max"]
+            natural_frequency = config["slip_control_natural_frequency"]
+            self.slip_control = WheelSlipControl.of(self.car, config["lambda_p0"], natural_frequency, 1.0, self.dt)
+            self.path_follower = PathFollower.of(self.car, self.preview)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (5 if self.agent_steers else 4,), np.float32)
         self.single_observation_space = self.observation_layout.space()
         self.primary_metric = SCORE.primary
         self._check_steady_start()
@@ -463,8 +490,9 @@ class CorneringTask(StagedTask):
         # Each wheel's μmax from the segment under it (wheel arc length ≈ s + x_i), per step.
         self.tire.mu_max[:] = mu_at(self.track, self.s[:, None] + self.geometry.wheel_x)
         s_before, speed_before = self.s.copy(), self.speed.copy()
-        torque = action[:, :4] * self.geometry.torque_max
-        steer = action[:, 4] * self.steering.angle_max
+        wheel_command, steer_command = self.command(action)
+        torque = wheel_command * self.geometry.torque_max
+        steer = steer_command * self.steering.angle_max
         sub_dt = self.dt / self.n_substeps
         record = planar_step(
             self.model,
@@ -479,9 +507,25 @@ class CorneringTask(StagedTask):
             self.n_substeps,
         )
         self.last_record = record
-        self.episode.previous_action[:] = action
+        self.episode.previous_action[:, :4] = action[:, :4]
+        self.episode.previous_action[:, 4] = steer_command
         self._locate(slice(None))
         return StepRecord(record, s_before, speed_before, np.abs(self.lateral) > self.half_width)
+
+    def command(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(wheel torques / each motor's limit (N, 4), steering / δ_max (N,)) for the clipped action. Torque
+        mode: the action itself. Slip-target modes: one step of the inner SRC towards λ* = a·slip_target_max
+        and the agent's or the path follower's steering, both on the current observation decoded (noise and
+        float32 rounding included: what a baseline reads)."""
+        if self.action_mode == "torque":
+            return action[:, :4], action[:, 4]
+        signals = self.observation_layout.decode(self.obs)
+        episode = self.episode
+        slip_target = action[:, :4] * self.slip_target_max
+        torque, episode.slip_integral = self.slip_control.torque(signals, slip_target, episode.slip_integral)
+        if self.agent_steers:
+            return torque, action[:, 4]
+        return torque, np.clip(self.path_follower.steer(signals) / self.steering.angle_max, -1.0, 1.0)
 
     def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
         """Per-step reward components, each scaled to about 1 per episode (see the docstring)."""
@@ -681,10 +725,30 @@ class CorneringEnv(TaskEnv):
 
     ## Action Space
 
-    `Box(-1, 1, (5,), float32)`: the four wheel torques (FL, FR, RL, RR) as fractions of each
-    motor's torque limit (500 N m front, 530 N m rear; negative brakes), and the steering
-    angle command as a fraction of `steer_angle_max`. Values outside [−1, 1] are clipped;
-    NaN or inf raise `ValueError`.
+    In the default `action_mode="torque"`: `Box(-1, 1, (5,), float32)`, the four wheel torques
+    (FL, FR, RL, RR) as fractions of each motor's torque limit (500 N m front, 530 N m rear;
+    negative brakes), and the steering angle command as a fraction of `steer_angle_max`.
+
+    Like highway-env's action types, two abstractions a control engineer gives a learner, built
+    from the baselines' own inner loops (`envs.core.control.cornering`, on the measured signals
+    the observation shows, noise and float32 rounding included):
+
+    * `action_mode="slip_target"`, `Box(-1, 1, (5,), float32)`: a_i per wheel commands the slip
+      ratio λ*_i = a_i·`slip_target_max` (negative brakes), tracked by the env's SRC on every
+      wheel (the baselines' `WheelSlipControl`: V_w* from the wheel's measured contact speed, PI
+      with a double pole at `slip_control_natural_frequency`, gains at the tire's `lambda_p0`);
+      the fifth entry is the steering angle command, as in torque mode.
+    * `action_mode="slip_target_path_following"`, `Box(-1, 1, (4,), float32)`: the four slip
+      commands only; the env's path follower steers (the baselines' Stanley-type law with
+      curvature feedforward, `PathFollower`). The learner is left the λ-Method's question —
+      which slip ratio on which wheel — with the steering every baseline uses.
+
+    A slip command of ±λp0/`slip_target_max` on every wheel in the path-following mode is the
+    `conventional` baseline's episode, the λ-Method's slip targets are `lambda_method`'s
+    (tests/test_cornering_action_modes.py). `previous_action` holds the previous (clipped) wheel
+    commands (torques or slip commands) and the steering command applied, the agent's or the
+    path follower's, / `steer_angle_max`. Values outside [−1, 1] are clipped; NaN or inf raise
+    `ValueError`.
 
     ## Observation Space
 
@@ -708,7 +772,7 @@ class CorneringEnv(TaskEnv):
     | slip ratios from the measured speeds (eq. 2-15) | `slip` | 4 | – | 1 | ±1 |
     | slip angles from the measured velocities, yaw rate, δ | `slip_angle` | 4 | rad | / 0.2 | ±5 |
     | scenario direction: +1 traction, −1 braking | `direction` | 1 | – | 1 | ±1 |
-    | previous (clipped) action | `previous_action` | 5 | – | 1 | ±1 |
+    | previous wheel commands (clipped) and steering command / δ_max | `previous_action` | 5 | – | 1 | ±1 |
 
     ## Rewards
 
@@ -795,6 +859,9 @@ class CorneringEnv(TaskEnv):
     | `policy_frequency`, `simulation_frequency` | 500, 1000 | control and physics rates in Hz | integer [10, 10000]; integer [100, 50000] |
     | `speed_noise_std`, `yaw_rate_noise_std`, `accel_noise_std` | 0, 0, 0 | Gaussian sensor noise (m/s, rad/s, m/s²) | [0, 10]; [0, 100] |
     | `progress_weight`, `accel_weight`, `lateral_weight`, `off_road_penalty` | 1, 1, 1, 2 | reward weights | [0, 1000]; [0, 1e+06] |
+    | `action_mode` | `"torque"` | what an action commands: `"torque"` (four wheel torques / T_max and the steering), `"slip_target"` (four slip ratios λ* = a·`slip_target_max`, tracked by the env's SRC, and the steering) or `"slip_target_path_following"` (the four slip ratios; the env's path follower steers); see Action Space | the listed values |
+    | `slip_target_max` | 0.4 | λ* at a = ±1 in the slip-target modes | (0, 0.9) |
+    | `slip_control_natural_frequency` | 15.0 | ω_n of the inner SRC's double pole in rad/s (slip-target modes; the baselines') | [1, 100] |
 
     Invalid or unknown keywords raise `ValueError` naming the key and the allowed values. So do
     combinations the physics cannot run: a corner whose entry leaves too little grip along the

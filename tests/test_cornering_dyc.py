@@ -10,6 +10,7 @@ from agents.evaluation import rollout
 from baselines import baseline_names, make_baseline
 from baselines.cornering import LambdaMethodDYC
 from envs.core.constants import GRAVITY
+from envs.core.control.cornering import PathFollowerGains
 from envs.core.vehicles.planar import normal_loads
 
 ENV_ID = "chassis/Cornering-v0"
@@ -60,9 +61,9 @@ def test_conventional_keywords_reach_the_slip_control_and_steering():
     vec = make_env(num_envs=1)
     dyc = LambdaMethodDYC(vec, natural_frequency=30.0, lateral_gain=5.0, heading_gain=2.0, yaw_rate_gain=0.1)
     base = LambdaMethodDYC(vec)
-    np.testing.assert_allclose(dyc.kp, 2.0 * base.kp)
-    np.testing.assert_allclose(dyc.ki, 4.0 * base.ki)
-    assert dyc.gains == (5.0, 2.0, 0.1)
+    np.testing.assert_allclose(dyc.slip_control.kp, 2.0 * base.slip_control.kp)
+    np.testing.assert_allclose(dyc.slip_control.ki, 4.0 * base.slip_control.ki)
+    assert dyc.path_follower.gains == PathFollowerGains(5.0, 2.0, 0.1)
     with pytest.raises(TypeError):
         LambdaMethodDYC(vec, unknown_gain=1.0)
 
