@@ -60,9 +60,9 @@ class Conventional:
         lambda_p0: float | None = None,
         natural_frequency: float = 15.0,
         damping: float = 1.0,
-        lateral_gain: float = 10.0,
-        heading_gain: float = 3.0,
-        yaw_rate_gain: float = 0.3,
+        lateral_gain: float = PathFollowerGains.lateral_gain,
+        heading_gain: float = PathFollowerGains.heading_gain,
+        yaw_rate_gain: float = PathFollowerGains.yaw_rate_gain,
         feedforward_distance: float | None = None,
     ):
         vehicle = env.car
@@ -194,9 +194,9 @@ class LambdaMethodDYC(LambdaMethod):
         lambda_p0: float | None = None,
         natural_frequency: float = 15.0,
         damping: float = 1.0,
-        lateral_gain: float = 10.0,
-        heading_gain: float = 3.0,
-        yaw_rate_gain: float = 0.3,
+        lateral_gain: float = PathFollowerGains.lateral_gain,
+        heading_gain: float = PathFollowerGains.heading_gain,
+        yaw_rate_gain: float = PathFollowerGains.yaw_rate_gain,
         feedforward_distance: float | None = None,
     ):
         super().__init__(

@@ -183,6 +183,7 @@ def default_config() -> dict[str, Any]:
         "accel_weight": 1.0,
         "lateral_weight": 1.0,
         "off_road_penalty": 2.0,
+        "off_path_penalty": 0.0,
         "action_mode": "torque",
         "slip_target_max": 0.4,
         "slip_control_natural_frequency": 15.0,
@@ -251,6 +252,7 @@ VALIDATORS: dict[str, Validator] = {
     "accel_weight": number(0.0, 1e3),
     "lateral_weight": number(0.0, 1e3),
     "off_road_penalty": number(0.0, 1e6),
+    "off_path_penalty": number(0.0, 1e6),
     "action_mode": choice(ACTION_MODES),
     "slip_target_max": CAR_ACTION_VALIDATORS["slip_target_max"],
     "slip_control_natural_frequency": CAR_ACTION_VALIDATORS["slip_control_natural_frequency"],
@@ -538,11 +540,15 @@ class CorneringTask(StagedTask):
         accel = self.sign * (self.speed - record.speed_before) / self.entry_speed
         time_share = cruise / arc_length
         lateral = -time_share * (np.minimum(np.abs(self.lateral), self.half_width) / cfg["path_tolerance"]) ** 2
+        # The step the lateral error first exceeds the tolerance: from then on the section scores 0.
+        tolerance = cfg["path_tolerance"]
+        leaves_path = (np.abs(self.lateral) > tolerance) & (self.episode.max_lateral <= tolerance)
         return {
             "reward_progress": cfg["progress_weight"] * progress,
             "reward_accel": cfg["accel_weight"] * accel,
             "reward_lateral": cfg["lateral_weight"] * lateral,
             "reward_off_road": -cfg["off_road_penalty"] * record.off_road,
+            "reward_off_path": -cfg["off_path_penalty"] * leaves_path,
         }
 
     def terminated(self, record: StepRecord) -> np.ndarray:
@@ -784,7 +790,10 @@ class CorneringEnv(TaskEnv):
       distance);
     * `reward_accel`: ±ΔV/V_e (speed gained when accelerating, lost when braking);
     * `reward_lateral`: −(V_e dt/L)·(e_y/`path_tolerance`)²;
-    * `reward_off_road`: −`off_road_penalty` on leaving the lane.
+    * `reward_off_road`: −`off_road_penalty` on leaving the lane;
+    * `reward_off_path`: −`off_path_penalty` (default 0) on the step the lateral error first
+      exceeds `path_tolerance`, after which the section scores 0 (`limit_ratio`): the metric's
+      cliff in the reward, which the quadratic `reward_lateral` only approximates.
 
     Each is multiplied by its weight keyword; the components are in `info`.
 
@@ -859,6 +868,7 @@ class CorneringEnv(TaskEnv):
     | `policy_frequency`, `simulation_frequency` | 500, 1000 | control and physics rates in Hz | integer [10, 10000]; integer [100, 50000] |
     | `speed_noise_std`, `yaw_rate_noise_std`, `accel_noise_std` | 0, 0, 0 | Gaussian sensor noise (m/s, rad/s, m/s²) | [0, 10]; [0, 100] |
     | `progress_weight`, `accel_weight`, `lateral_weight`, `off_road_penalty` | 1, 1, 1, 2 | reward weights | [0, 1000]; [0, 1e+06] |
+    | `off_path_penalty` | 0 | reward on first leaving the path band (`reward_off_path`) | [0, 1e+06] |
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (four wheel torques / T_max and the steering), `"slip_target"` (four slip ratios λ* = a·`slip_target_max`, tracked by the env's SRC, and the steering) or `"slip_target_path_following"` (the four slip ratios; the env's path follower steers); see Action Space | the listed values |
     | `slip_target_max` | 0.4 | λ* at a = ±1 in the slip-target modes | (0, 0.9) |
     | `slip_control_natural_frequency` | 15.0 | ω_n of the inner SRC's double pole in rad/s (slip-target modes; the baselines') | [1, 100] |

@@ -32,7 +32,7 @@ class SlipCommands:
         # The baseline's laws on a torque-mode twin of `env` (same car, preview, rates).
         self.baseline = baseline_class(vector(1, **{**env.unwrapped.config, "action_mode": "torque"}))
         self.slip_target_max = env.unwrapped.config["slip_target_max"]
-        self.agent_steers = env.single_action_space.shape[0] == 5
+        self.agent_steers = getattr(env, "single_action_space", env.action_space).shape[0] == 5
         self.angle_max = env.unwrapped.config["steer_angle_max"]
 
     def reset(self, num_envs: int, seed: int | None = None) -> None:
@@ -92,6 +92,56 @@ def test_a_baselines_slip_targets_through_the_inner_loops_are_its_episode(mode, 
     assert reference.keys() == commanded.keys()
     for name, value in reference.items():
         np.testing.assert_allclose(commanded[name], value, rtol=0.0, atol=1e-9, err_msg=name)
+
+
+def episode_metrics(env, controller, seed: int) -> dict:
+    """One episode of a single env under `controller`; its episode metrics."""
+    obs, _ = env.reset(seed=seed)
+    controller.reset(1)
+    done = False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(controller.act(obs[None], {})[0])
+        done = terminated or truncated
+    controller.episode_done(np.array([True]))
+    return info["episode_metrics"]
+
+
+@pytest.mark.parametrize("mode", SLIP_MODES)
+def test_a_second_episode_starts_the_inner_loop_afresh(mode):
+    """The SRC's integrator is per episode: the same corner again after another episode is the same episode."""
+    env = gym.make(ENV_ID, scenario="default", action_mode=mode)
+    controller = SlipCommands(env, LambdaMethod)
+    first = episode_metrics(env, controller, seed=7)
+    episode_metrics(env, controller, seed=8)
+    again = episode_metrics(env, controller, seed=7)
+    for name, value in first.items():
+        np.testing.assert_array_equal(again[name], value, err_msg=name)
+
+
+def test_the_inner_loops_natural_frequency_is_the_baselines_keyword():
+    """slip_control_natural_frequency = 30 rad/s is `lambda_method` with natural_frequency=30."""
+    torque = vector(2, scenario="traction")
+    reference = rollout(torque, LambdaMethod(torque, natural_frequency=30.0), seed=1000).metrics
+    default = rollout(torque, LambdaMethod(torque), seed=1000).metrics
+    slip = vector(2, scenario="traction", action_mode="slip_target_path_following", slip_control_natural_frequency=30.0)
+    commanded = rollout(slip, SlipCommands(slip, LambdaMethod), seed=1000).metrics
+    for name, value in reference.items():
+        np.testing.assert_allclose(commanded[name], value, rtol=0.0, atol=1e-9, err_msg=name)
+    assert not np.allclose(default["mean_long_accel"], reference["mean_long_accel"], rtol=0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("mode", SLIP_MODES)
+def test_commands_beyond_the_range_are_clipped(mode):
+    """a = −3 is a = −1 (λ* = −slip_target_max), step for step."""
+    observations = []
+    for command in (-3.0, -1.0):
+        env = gym.make(ENV_ID, scenario="braking", action_mode=mode).unwrapped
+        env.reset(seed=0)
+        for _ in range(20):
+            obs, *_ = env.step(np.full(env.action_space.shape, command, np.float32))
+        observations.append(obs)
+    np.testing.assert_array_equal(observations[0], observations[1])
+    np.testing.assert_array_equal(env.observation_layout.decode(obs[None])["previous_action"][0, :4], -1.0)
 
 
 def test_slip_target_max_scales_the_command():

@@ -80,7 +80,7 @@ def test_reward_components_and_section_metrics():
     env = CorneringEnv(scenario="traction", tire_model="lambda_method")
     total, infos = drive(env)
     task = env.unwrapped.task
-    parts = ("reward_progress", "reward_accel", "reward_lateral", "reward_off_road")
+    parts = ("reward_progress", "reward_accel", "reward_lateral", "reward_off_road", "reward_off_path")
     sums = {p: sum(i[p] for i in infos) for p in parts}
     assert total == pytest.approx(sum(sums.values()))
     m = infos[-1]["episode_metrics"]
@@ -291,3 +291,25 @@ def test_a_car_without_a_steady_turn_is_refused_at_construction_naming_its_keys(
     with pytest.raises(ValueError, match="vehicle_params.*no steady turn") as err:
         gym.make("chassis/Cornering-v0", vehicle_params=params, tire_model="brush")
     assert "steady_cornering:" not in str(err.value) and "\n" not in str(err.value)
+
+
+def test_leaving_the_path_band_costs_the_off_path_penalty_once():
+    """The `traction` corner at a fixed slip runs wide past the 0.2 m band (the conventional baseline's
+    line): the penalty comes once, on the step the lateral error first exceeds it, and the section scores 0."""
+    for penalty in (0.0, 1.5):
+        env = CorneringEnv(scenario="traction", off_path_penalty=penalty)
+        obs, _ = env.reset(seed=0)
+        controller = make_baseline(ENV_ID, "conventional", env.unwrapped)
+        controller.reset(1)
+        lateral, rewards, done = [], [], False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(controller.act(obs[None], {})[0])
+            lateral.append(abs(env.unwrapped.task.lateral[0]))
+            rewards.append(info["reward_off_path"])
+            done = terminated or truncated
+        assert info["episode_metrics"]["on_path"] == 0.0 and info["episode_metrics"]["limit_ratio"] == 0.0
+        first = int(np.argmax(np.array(lateral) > 0.2))
+        expected = np.zeros(len(rewards))
+        expected[first] = -penalty
+        np.testing.assert_array_equal(rewards, expected)
+        assert first > 0 and sum(np.array(lateral) > 0.2) > 1  # wide for more than the one step charged

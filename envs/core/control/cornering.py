@@ -51,7 +51,7 @@ def preview_weights(distance: float, preview: np.ndarray) -> np.ndarray:
     return np.array([np.interp(distance, preview, eye[j]) for j in range(len(preview))])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PathFollower:
     """The steering law for one car and preview: `feedforward_weights` pick κ at d_ff ahead of the CG,
     `current_weights` κ at the CG (the yaw-rate reference)."""
@@ -86,7 +86,7 @@ class PathFollower:
         return self.car.wheelbase * curvature + feedback + gains.yaw_rate_gain * yaw_rate_error
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WheelSlipControl:
     """The SRC on all four wheels of one car: PI gains (4,) for a double pole at ω_n, ζ, at the nominal λp0."""
 
@@ -99,6 +99,8 @@ class WheelSlipControl:
     def of(
         cls, car: VehicleParams, lambda_p0: float, natural_frequency: float, damping: float, dt: float
     ) -> WheelSlipControl:
+        """The loop for `car` at control period `dt`: gains for a double pole at `natural_frequency` [rad/s],
+        damping ratio `damping`, on each wheel's adhesion inertia at slip `lambda_p0`."""
         kp, ki = src_gains(car, AXLE_OF_WHEEL, lambda_p0, natural_frequency, damping, 4)
         return cls(PlanarGeometry.of(car), kp, ki, dt)
 

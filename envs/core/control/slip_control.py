@@ -95,8 +95,8 @@ def src_torque(
     speed V [m/s], broadcast against wheel_speed r·ω (N, A) [m/s], as the sensors give them ((N, 1) on the
     straight-line car, each wheel's contact speed (N, 4) on the planar car, (N,) on the tire rig); the reference
     V_w* = `wheel_speed_for_slip`(V, λ*) (λ* < 0 brakes: V(1 + λ*)) and the PI `pi_torque` on V_w* − V_w. The
-    `src` baseline, the bang-bang baselines, the Cornering-v0 and TireWorkload-v0 baselines and the longitudinal
-    envs' `action_mode="slip_target"` inner loop run this function.
+    `src` baseline, the bang-bang baselines, the Cornering-v0 and TireWorkload-v0 baselines and the inner loops of
+    the longitudinal envs' and Cornering-v0's slip-target action modes run this function.
     """
     error = wheel_speed_for_slip(speed, slip_target) - wheel_speed
     return pi_torque(error, integral, kp, ki, dt, torque_max)
