@@ -1,20 +1,20 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
-# action-mode blocks configs/ppo-slip-target.yml (Traction-v0's slip ratio per axle, Cornering-v0's per wheel
-# with the env's path follower steering) and configs/ppo-damping-force.yml, the residual agents'
+# action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method`
-# ±10 %) and, on MinimumTime-v0, which has no default agent, the best experimental one (PPO with the slip-ratio
-# action at 100 Hz, the prior map's braking-limit speed and the shaped reward,
-# configs/experimental/ppo-braking-limit.yml); 3 training seeds each, the in-distribution test set (`default`,
-# seeds 1000+) and the held-out one (`test`, seeds 2000+).
+# and on `lambda_method_dyc` ±10 %) and two experimental agents: on MinimumTime-v0, which has no default agent,
+# the best one (PPO with the slip-ratio action at 100 Hz, the prior map's braking-limit speed and the shaped
+# reward, configs/experimental/ppo-braking-limit.yml), and on Cornering-v0, whose defaults are residuals, the
+# slip-ratio PPO with the env's path follower steering (configs/experimental/ppo-slip-target.yml); 3 training
+# seeds each, the in-distribution test set (`default`, seeds 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
-# 120 s for Cornering-v0's residual, 300 s for its slip-ratio PPO (2 M timesteps in 2–3 minutes); 300 s on
+# 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in 2–3 minutes); 300 s on
 # TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
 # beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
 # Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps;
 # 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better
-# checkpoint). The 36 runs and the scoring take 75–125 minutes there, by the machine's speed on the day.
+# checkpoint). The 39 runs and the scoring take 75–125 minutes there, by the machine's speed on the day.
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -61,9 +61,10 @@ envs:
     time_budget: 420
     test_sets: *sets
   chassis/Cornering-v0:
-    algos: ["residual:lambda_method"]
+    algos: ["residual:lambda_method", "residual:lambda_method_dyc"]
     agents:
-      ppo_slip_target_path: {algo: ppo, conf_file: configs/ppo-slip-target.yml, timesteps: 2000000, time_budget: 300}
+      ppo_slip_target_path:
+        {algo: ppo, conf_file: configs/experimental/ppo-slip-target.yml, timesteps: 2000000, time_budget: 300}
     seeds: [0, 1, 2]
     timesteps: 1000000
     time_budget: 120

@@ -1,0 +1,32 @@
+# PPO for Cornering-v0's slip-ratio action mode with the env's path follower steering (README, "Action modes"),
+# measured below the env's reference controller on its own training distribution: on the standard leaderboard
+# (3 seeds, 2 M timesteps in about 2 minutes each) 0.946 on `default` against `conventional`'s 0.960 (and
+# `lambda_method_dyc`'s 0.971), 0.868 on `test` (0.932, 0.988); docs/results.md, "Runs of the sixth round". Not a
+# default; the standard suite trains it as Cornering-v0's non-residual agent:
+#   python train.py --env chassis/Cornering-v0 -c configs/experimental/ppo-slip-target.yml
+
+chassis/Cornering-v0:
+  # `action_mode: slip_target_path_following`: a slip ratio per wheel, the env's path follower (the baselines'
+  # steering law) steers. slip_target_max 0.2 puts the tire's peak slip λp0 = 0.16 at a = ±0.8 (at 0.16 the agent
+  # saturates its commands at ±1 and is the `conventional` baseline); exploration std e^-2 ≈ 0.14 in a (±0.03 in
+  # λ: at e^-1 the agent learned to use the 0.2 m path band and ran past it on unseen corners); the path band in
+  # the reward (`off_path_penalty: 1`, the metric's cliff: without it the agent traded a tighter line for less
+  # traction or ran wide). The rest as the residual block (configs/ppo-residual.yml): 500 Hz control, sections
+  # of 300–600 steps, dense per-step rewards, γ = 0.99, gSDE held for 32 steps (64 ms); the best periodic
+  # evaluations come within 2 M timesteps (4 M did no better).
+  env_kwargs: {action_mode: slip_target_path_following, slip_target_max: 0.2, off_path_penalty: 1.0}
+  n_envs: 32
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  use_sde: true
+  sde_sample_freq: 32
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
