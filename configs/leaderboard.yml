@@ -14,7 +14,8 @@
 # Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps;
 # 600 s on MinimumTime-v0 (its runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better
-# checkpoint). The 39 runs and the scoring take 75–125 minutes there, by the machine's speed on the day.
+# checkpoint). The 39 runs and the scoring take about 75–125 minutes there, by the machine's speed on the day (the
+# last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
