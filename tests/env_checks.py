@@ -3,6 +3,7 @@
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
@@ -57,3 +58,15 @@ def _assert_info_row(batched: dict, single: dict, i: int) -> None:
             continue
         assert batched["_" + key][i], f"info[{key!r}] not masked in for row {i}"
         np.testing.assert_array_equal(batched[key][i], value, err_msg=f"info[{key!r}] row {i}")
+
+
+def random_action_trace(vec: Any, steps: int, seed: int, amplitude: float) -> list:
+    """The first observation and each step's (obs, reward, terminated, truncated) of `vec` reset with `seed` under
+    uniform random actions in ±`amplitude` (a fixed stream): two envs that must behave alike give equal traces."""
+    obs, _ = vec.reset(seed=seed)
+    rng = np.random.default_rng(0)
+    out = [obs]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = vec.step(rng.uniform(-amplitude, amplitude, vec.action_space.shape))
+        out += [obs, reward, terminated, truncated]
+    return out

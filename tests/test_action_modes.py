@@ -7,6 +7,7 @@ scoreboards run them on torque-mode envs and an agent on the mode it was trained
 import gymnasium as gym
 import numpy as np
 import pytest
+from env_checks import random_action_trace
 
 import envs
 from agents.evaluation import rollout
@@ -48,15 +49,8 @@ def constant(env, action: float) -> Constant:
     return controller
 
 
-def trace(env_id: str, kwargs: dict, steps: int, seed: int = 3) -> list[np.ndarray]:
-    vec = vector(env_id, 2, **kwargs)
-    obs, _ = vec.reset(seed=seed)
-    rng = np.random.default_rng(0)
-    out = [obs]
-    for _ in range(steps):
-        obs, reward, terminated, truncated, info = vec.step(rng.uniform(-1.0, 1.0, vec.action_space.shape))
-        out += [obs, reward, terminated, truncated]
-    return out
+def trace(env_id: str, kwargs: dict, steps: int) -> list[np.ndarray]:
+    return random_action_trace(vector(env_id, 2, **kwargs), steps, seed=3, amplitude=1.0)
 
 
 @pytest.mark.parametrize(

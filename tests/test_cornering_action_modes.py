@@ -7,6 +7,7 @@ run them on torque-mode envs beside an agent in the mode it was trained in."""
 import gymnasium as gym
 import numpy as np
 import pytest
+from env_checks import random_action_trace
 
 import envs
 from agents.evaluation import rollout
@@ -50,15 +51,8 @@ class SlipCommands:
         self.baseline.episode_done(done)
 
 
-def trace(kwargs: dict, steps: int, seed: int = 3) -> list[np.ndarray]:
-    vec = vector(2, **kwargs)
-    obs, _ = vec.reset(seed=seed)
-    rng = np.random.default_rng(0)
-    out = [obs]
-    for _ in range(steps):
-        obs, reward, terminated, truncated, info = vec.step(rng.uniform(-0.2, 0.2, vec.action_space.shape))
-        out += [obs, reward, terminated, truncated]
-    return out
+def trace(kwargs: dict, steps: int) -> list[np.ndarray]:
+    return random_action_trace(vector(2, **kwargs), steps, seed=3, amplitude=0.2)
 
 
 def test_torque_mode_is_the_default_and_unchanged():
