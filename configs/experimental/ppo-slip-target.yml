@@ -10,10 +10,10 @@ chassis/Cornering-v0:
   # steering law) steers. slip_target_max 0.2 puts the tire's peak slip λp0 = 0.16 at a = ±0.8 (at 0.16 the agent
   # saturates its commands at ±1 and is the `conventional` baseline); exploration std e^-2 ≈ 0.14 in a (±0.03 in
   # λ: at e^-1 the agent learned to use the 0.2 m path band and ran past it on unseen corners); the path band in
-  # the reward (`off_path_penalty: 1`, the metric's cliff: without it the agent traded a tighter line for less
-  # traction or ran wide). The rest as the residual block (configs/ppo-residual.yml): 500 Hz control, sections
-  # of 300–600 steps, dense per-step rewards, γ = 0.99, gSDE held for 32 steps (64 ms); the best periodic
-  # evaluations come within 2 M timesteps (4 M did no better).
+  # the reward (`off_path_penalty: 1`, the metric's cliff; two seeds without it scored within the seeds' spread).
+  # The rest as the residual block (configs/ppo-residual.yml): 500 Hz control, sections of 300–600 steps, dense
+  # per-step rewards, γ = 0.99, gSDE held for 32 steps (64 ms); the best periodic evaluations come within 2 M
+  # timesteps (4 M did no better); an 8-sample search found no better block.
   env_kwargs: {action_mode: slip_target_path_following, slip_target_max: 0.2, off_path_penalty: 1.0}
   n_envs: 32
   n_timesteps: !!float 2e6
