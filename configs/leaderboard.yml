@@ -8,7 +8,7 @@
 # seeds each, the in-distribution test set (`default`, seeds 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
-# 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in 2–3 minutes); 300 s on
+# 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on
 # TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
 # beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
 # Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;

@@ -382,6 +382,7 @@ class CorneringTask(StagedTask):
             self.slip_target_max = config["slip_target_max"]
             natural_frequency = config["slip_control_natural_frequency"]
             self.slip_control = WheelSlipControl.of(self.car, config["lambda_p0"], natural_frequency, 1.0, self.dt)
+        if not self.agent_steers:
             self.path_follower = PathFollower.of(self.car, self.preview)
         self.single_action_space = spaces.Box(-1.0, 1.0, (5 if self.agent_steers else 4,), np.float32)
         self.single_observation_space = self.observation_layout.space()

@@ -4,6 +4,8 @@ steers). Both inner loops are the baselines' own on the same measured signals, s
 commanded through them are the baselines' episodes. Baselines act on torques and refuse the slip modes; scoreboards
 run them on torque-mode envs beside an agent in the mode it was trained in."""
 
+from functools import partial
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -18,6 +20,8 @@ from baselines.cornering import Conventional, LambdaMethod, LambdaMethodDYC
 ENV_ID = "chassis/Cornering-v0"
 NOISE = {"speed_noise_std": 0.05, "yaw_rate_noise_std": 0.01, "accel_noise_std": 0.2}
 SLIP_MODES = ("slip_target", "slip_target_path_following")
+#: The DYC also as a PI law: its yaw-rate integral is a state of the baseline, advanced in `command`.
+DYC_PI = partial(LambdaMethodDYC, yaw_integral_gain=2.0e4)
 
 
 def vector(n: int, **kwargs):
@@ -42,6 +46,7 @@ class SlipCommands:
     def act(self, obs: np.ndarray, info: dict) -> np.ndarray:
         signals = self.baseline.observation.decode(obs)
         slip = self.baseline.slip_targets(signals) / self.slip_target_max
+        self.baseline.command(signals)  # advances the baseline's own states (the DYC's yaw-rate integral) as it would
         if not self.agent_steers:
             return slip
         steer = np.clip(self.baseline.path_follower.steer(signals) / self.angle_max, -1.0, 1.0)
@@ -75,7 +80,7 @@ def test_the_action_space_has_one_entry_per_wheel_and_one_for_the_steering_the_a
 
 
 @pytest.mark.parametrize("mode", SLIP_MODES)
-@pytest.mark.parametrize("baseline_class", [Conventional, LambdaMethod, LambdaMethodDYC])
+@pytest.mark.parametrize("baseline_class", [Conventional, LambdaMethod, LambdaMethodDYC, DYC_PI])
 @pytest.mark.parametrize("kwargs", [{"scenario": "traction"}, {"scenario": "braking"}, {"scenario": "test", **NOISE}])
 def test_a_baselines_slip_targets_through_the_inner_loops_are_its_episode(mode, baseline_class, kwargs):
     """Same SRC, same steering law, same measured signals (noise, float32 observation): same episodes."""
