@@ -537,14 +537,14 @@ def training_seed(run: dict[str, Any]) -> int:
 
 def training_model(run: dict[str, Any], venv: Any, device: str, resume: bool, tensorboard: str | None) -> Any:
     """A new model from the run's hyperparameters, or the checkpoint of the run resumed."""
-    from agents.sb3 import ALGORITHMS, ConfigError, build_model
+    from agents.sb3 import ALGORITHMS, ConfigError, build_model, load_model
 
     run_dir = Path(run["run_dir"])
     hyperparams = {k: v for k, v in run["hyperparams"].items() if k != "normalize"}
     try:
         if resume:
             algo = ALGORITHMS[run["algo"]]
-            return algo.load(run_dir / "model.zip", env=venv, device=device, tensorboard_log=tensorboard)
+            return load_model(algo, run_dir / "model.zip", env=venv, device=device, tensorboard_log=tensorboard)
         return build_model(run["algo"], venv, hyperparams, run["seed"], device, tensorboard)
     except ConfigError as err:
         raise CliError(str(err)) from None

@@ -18,6 +18,7 @@ import ast
 import os
 import pickle
 import secrets
+import warnings
 from pathlib import Path
 from typing import Any, Callable
 
@@ -322,6 +323,19 @@ def algorithm_of(model_path: Path) -> type[BaseAlgorithm] | None:
         return None
 
 
+#: What SB3 2.9 warns on loading any off-policy model saved with n-step returns: the saved model names its
+#: `NStepReplayBuffer` class, which SB3 then takes for a custom buffer. The warning is wrong there: the saved
+#: `replay_buffer_kwargs` carry the n-step length and discount, and the loaded buffer has them (tests/test_sb3.py).
+SPURIOUS_N_STEP_WARNING = r"`n_steps=\d+` is ignored because a custom `replay_buffer_class` \(`NStepReplayBuffer`\)"
+
+
+def load_model(algo_class: type[BaseAlgorithm], path: str | os.PathLike, **kwargs: Any) -> BaseAlgorithm:
+    """`algo_class.load(path, **kwargs)` without SB3's spurious n-step warning (`SPURIOUS_N_STEP_WARNING`)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=SPURIOUS_N_STEP_WARNING, category=UserWarning)
+        return algo_class.load(path, **kwargs)
+
+
 def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> AgentController:
     """Load an agent (and its observation normalisation) saved by train.py."""
     model_path, stats_path = resolve_agent_path(path)
@@ -330,7 +344,7 @@ def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> Agent
     errors = []
     for algo_class in [known] if known else ALGORITHMS.values():
         try:
-            model = algo_class.load(model_path, device=device)
+            model = load_model(algo_class, model_path, device=device)
             break
         except Exception as err:  # wrong algorithm class: try the next one
             errors.append(f"{algo_class.__name__}: {err}")

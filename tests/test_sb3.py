@@ -1,5 +1,7 @@
 """SB3 glue: the VecEnv adapter over the native vector env, PPO/SAC training, agent loading."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -7,7 +9,16 @@ from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.evaluation import rollout
-from agents.sb3 import ConfigError, load_agent, load_hyperparams, make_vec_env, normalize_kwargs, save_agent
+from agents.sb3 import (
+    SPURIOUS_N_STEP_WARNING,
+    ConfigError,
+    load_agent,
+    load_hyperparams,
+    load_model,
+    make_vec_env,
+    normalize_kwargs,
+    save_agent,
+)
 from agents.vec_env import SB3VecEnv
 
 ENV_ID = "chassis/Traction-v0"
@@ -65,6 +76,20 @@ def test_short_training_and_reload_through_the_adapter(algo, tmp_path):
     obs = eval_env.reset(seed=1)[0]
     expected, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
     np.testing.assert_allclose(agent.act(obs, {}), expected, rtol=1e-5)
+
+
+def test_a_model_with_n_step_returns_loads_them_back_without_the_spurious_warning(tmp_path):
+    """SB3 warns on loading a saved n-step model that its n_steps is ignored; the loaded buffer keeps both the
+    n-step length and the discount (what a resumed run trains on), so load_model drops exactly that warning."""
+    venv = make_vec_env(ENV_ID, 2, seed=0, env_kwargs={"duration": 0.2})
+    SAC("MlpPolicy", venv, n_steps=4, gamma=0.97, buffer_size=1000, seed=0, device="cpu").save(tmp_path / "model")
+    with pytest.warns(UserWarning, match=SPURIOUS_N_STEP_WARNING):  # the filter matches what SB3 says
+        SAC.load(tmp_path / "model.zip", env=venv, device="cpu")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = load_model(SAC, tmp_path / "model.zip", env=venv, device="cpu")
+    buffer = model.replay_buffer
+    assert type(buffer).__name__ == "NStepReplayBuffer" and (buffer.n_steps, buffer.gamma) == (4, 0.97)
 
 
 def test_hyperparameter_files(tmp_path):
