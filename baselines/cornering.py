@@ -33,7 +33,7 @@ from envs.core.control.cornering import (
     preview_weights,
 )
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle
-from envs.core.vehicles.planar import PlanarGeometry, normal_loads
+from envs.core.vehicles.planar import normal_loads
 
 
 class Conventional:
@@ -68,13 +68,13 @@ class Conventional:
         vehicle = env.car
         config = env.config
         self.car = vehicle
-        self.geometry = PlanarGeometry.of(vehicle)
         self.dt = env.dt
         self.observation = env.observation_layout
         self.lambda_p0 = float(config["lambda_p0"] if lambda_p0 is None else lambda_p0)
         if not 0.0 < self.lambda_p0 < 0.9:
             raise ValueError(f"lambda_p0={lambda_p0!r} is invalid: expected a slip ratio in (0, 0.9)")
         self.slip_control = WheelSlipControl.of(vehicle, self.lambda_p0, natural_frequency, damping, self.dt)
+        self.geometry = self.slip_control.geometry
         self.angle_max = config["steer_angle_max"]
         self.preview = np.asarray(config["preview_distances"])
         gains = PathFollowerGains(lateral_gain, heading_gain, yaw_rate_gain)

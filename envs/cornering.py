@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
+from envs.car import ACTION_DEFAULTS as CAR_ACTION_DEFAULTS
 from envs.car import ACTION_VALIDATORS as CAR_ACTION_VALIDATORS
 from envs.config import (
     CAR_DOC,
@@ -184,9 +185,8 @@ def default_config() -> dict[str, Any]:
         "lateral_weight": 1.0,
         "off_road_penalty": 2.0,
         "off_path_penalty": 0.0,
-        "action_mode": "torque",
-        "slip_target_max": 0.4,
-        "slip_control_natural_frequency": 15.0,
+        # The longitudinal envs' action-mode defaults: the same slip range and inner-loop pole.
+        **CAR_ACTION_DEFAULTS,
     }
 
 

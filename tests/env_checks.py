@@ -21,8 +21,6 @@ def assert_vector_matches_singles(vec: Any, singles: list, seed: int, actions: A
     reset info, each step's info, the finished rows' `final_info` with its episode metrics and
     `final_obs`) and the `_key` masks. `actions(rng)` draws a batch of actions. Returns the
     number of episode ends seen."""
-    import numpy as np
-
     obs, info = vec.reset(seed=seed)
     for i, env in enumerate(singles):
         single_obs, single_info = env.reset(seed=seed + i)
