@@ -51,6 +51,14 @@ from agents.cli import (
     sigterm_as_interrupt,
     want_progress,
 )
+from agents.curriculum import (
+    STAGE_SEED_STRIDE,
+    CurriculumError,
+    Stage,
+    curriculum_callback,
+    parse_curriculum,
+    stage_kwargs,
+)
 
 DEFAULT_ENV = "chassis/Traction-v0"
 #: Training-env seed offset per resume (env i of a k-times resumed run: seed + k·stride + i).
@@ -506,9 +514,9 @@ def planned_timesteps(model: Any, target: int) -> tuple[int | None, str]:
     return planned, f"{target:,} rounded up to {counted} of {n_envs} × {per_env} ({legend}){after}"
 
 
-def training_env(run: dict[str, Any], resume: bool) -> Any:
-    """The training VecEnv (VecNormalize'd when the run normalises, its statistics on resume;
-    then VecFrameStack'ed when the entry stacks frames)."""
+def training_env(run: dict[str, Any], resume: bool, stage: int) -> Any:
+    """The training VecEnv on curriculum stage `stage` (VecNormalize'd when the run normalises, its
+    statistics on resume; then VecFrameStack'ed when the entry stacks frames)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
     from agents.sb3 import ConfigError, frame_stack, make_vec_env, normalize_kwargs, stacked
@@ -517,7 +525,8 @@ def training_env(run: dict[str, Any], resume: bool) -> Any:
     try:
         norm = normalize_kwargs(run["hyperparams"].get("normalize", False))
         n_stack = frame_stack(run["hyperparams"])
-        venv = make_vec_env(run["env"], run["n_envs"], training_seed(run), run["env_kwargs"], residual_spec(run))
+        env_kwargs = stage_kwargs(curriculum(run), stage, run["env_kwargs"])
+        venv = make_vec_env(run["env"], run["n_envs"], stage_seed(run, stage), env_kwargs, residual_spec(run))
     except ConfigError as err:
         raise CliError(str(err)) from None
     if norm is None:
@@ -528,6 +537,68 @@ def training_env(run: dict[str, Any], resume: bool) -> Any:
         return stacked(VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv), n_stack)
     except Exception as err:  # a corrupt or foreign pickle can raise almost anything
         raise CliError(f"--resume {run_dir}: vecnormalize.pkl cannot be loaded: {err}") from None
+
+
+def curriculum(run: dict[str, Any]) -> tuple[Stage, ...]:
+    """The run's curriculum stages (none for most entries)."""
+    try:
+        return parse_curriculum(run["hyperparams"].get("curriculum"))
+    except CurriculumError as err:
+        raise CliError(str(err)) from None
+
+
+def stage_seed(run: dict[str, Any], stage: int) -> int:
+    """Seed of training env 0 in curriculum stage `stage` (the run's own task is the stage after the last)."""
+    return training_seed(run) + STAGE_SEED_STRIDE * stage
+
+
+def stage_env(run: dict[str, Any], stage: int) -> tuple[Any, int]:
+    """Curriculum stage `stage`'s native vector env and the seed it was reset on."""
+    from agents.sb3 import make_vector_env
+
+    seed = stage_seed(run, stage)
+    env_kwargs = stage_kwargs(curriculum(run), stage, run["env_kwargs"])
+    return make_vector_env(run["env"], run["n_envs"], seed, env_kwargs, residual_spec(run)), seed
+
+
+def check_stages(run: dict[str, Any], built: int) -> None:
+    """Build and reset every curriculum stage's env but `built` (the training env's) before training:
+    a keyword that fails only at a reset fails now, not at the stage change."""
+    from agents.sb3 import ConfigError
+
+    for k in range(len(curriculum(run))):
+        if k != built:
+            try:
+                stage_env(run, k)[0].close()
+            except ConfigError as err:
+                raise CliError(f"curriculum stage {k}: {err}") from None
+
+
+def check_curriculum(run: dict[str, Any]) -> None:
+    """Each curriculum stage's keywords build the env and leave what the agent observes and commands as the
+    run's (`envs.observation_keywords`, whether a stage sets them or its scenario does)."""
+    from envs import observation_overrides
+
+    stages = curriculum(run)
+    for k in range(len(stages)):
+        env_kwargs = stage_kwargs(stages, k, run["env_kwargs"])
+        try:
+            check_env_kwargs(run["env"], env_kwargs)
+        except CliError as err:
+            raise CliError(f"curriculum stage {k}: {err}") from None
+        mine, theirs = (
+            observation_overrides(run["env"], run["env_kwargs"]),
+            observation_overrides(run["env"], env_kwargs),
+        )
+        changed = [f"{key}={theirs[key]!r}" for key in mine if theirs[key] != mine[key]]
+        if changed:
+            raise CliError(
+                f"curriculum stage {k}: {', '.join(changed)} would change what the agent observes or commands "
+                f"(the run has {', '.join(f'{key}={mine[key]!r}' for key in mine if theirs[key] != mine[key])}); a stage "
+                "may change the task, not the observation or the action"
+            )
+    if stages:
+        check_seed_range("--seed", stage_seed(run, len(stages)), int(run["n_envs"]))
 
 
 def training_seed(run: dict[str, Any]) -> int:
@@ -570,8 +641,13 @@ def train(
 
     run_dir = Path(run["run_dir"])
     tensorboard = tensorboard_log or (str(run_dir / "tb") if tensorboard_installed() else None)
-    venv = training_env(run, resume)
+    stages = curriculum(run)
+    first = len(stages) if resume else 0  # a resumed run switches to its timesteps' stage when training starts
+    venv = training_env(run, resume, first)
     callbacks = [make_callback(run, venv, eval_freq, eval_episodes)] if eval_freq > 0 else []  # its env fails fast
+    if stages:
+        check_stages(run, first)
+        callbacks.append(curriculum_callback(stages, venv, lambda k: stage_env(run, k), first))
     model = training_model(run, venv, device, resume, tensorboard)
     if time_budget is not None:
         callbacks.append(time_budget_callback(time_budget))
@@ -684,6 +760,7 @@ def check_run(run: dict[str, Any], score_episodes: int) -> None:
     check_output_folder(run["run_dir"], "--resume" if run.get("resumed") else "--log-folder")
     check_seed_range("--seed", training_seed(run), int(run["n_envs"]))
     check_env_kwargs(run["env"], run["env_kwargs"])
+    check_curriculum(run)
     if residual_spec(run) is not None:
         try:
             residual_spec(run).check(run["env"])

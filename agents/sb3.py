@@ -9,7 +9,8 @@ by env id in the rl-baselines3-zoo format (`n_envs`, `n_timesteps`, `policy`, `n
 project's files have none, so an env without a block is refused (blocks measured below the env's
 reference controller live in configs/experimental/, and the error points there). `frame_stack: k` feeds
 the policy the last k observations (SB3's VecFrameStack after the normalisation; a new episode
-starts from zeros), the other memory besides an LSTM.
+starts from zeros), the other memory besides an LSTM. `curriculum:` lists training stages with their own env
+keywords (agents/curriculum.py).
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ POLICY_MODULES = {
 }
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 #: Keys of a hyperparameter entry that are not algorithm keywords.
-ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "frame_stack", "env_kwargs")
+ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "frame_stack", "env_kwargs", "curriculum")
 
 
 class ConfigError(ValueError):
@@ -142,10 +143,12 @@ def stacked(venv: VecEnv, n_stack: int) -> VecEnv:
     return venv if n_stack == 1 else VecFrameStack(venv, n_stack)
 
 
-def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None) -> VecEnv:
-    """Native vector env (→ residual wrapper when `residual` is a `ResidualSpec`) → SB3
-    adapter → VecMonitor (episode returns for the logger). ConfigError if the env keywords
-    or the seeds fail the env, when it is built or first reset."""
+def make_vector_env(
+    env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None
+) -> gym.vector.VectorEnv:
+    """Native vector env, reset on seeds seed + i (→ residual wrapper when `residual` is a
+    `ResidualSpec`). ConfigError if the env keywords or the seeds fail the env, when it is built or
+    first reset."""
     seeds = [seed + i for i in range(n_envs)]
     try:
         vector_env = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", **env_kwargs)
@@ -154,14 +157,19 @@ def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]
         vector_env.reset(seed=seeds)
     except (ValueError, TypeError) as err:
         raise ConfigError(f"invalid env kwargs for {env_id}: {err}") from None
-    if residual is not None:
-        from agents.residual import ResidualVectorEnv
+    if residual is None:
+        return vector_env
+    from agents.residual import ResidualVectorEnv
 
-        try:  # e.g. a baseline refusing an env whose actions are not its motor torques
-            vector_env = ResidualVectorEnv(vector_env, env_id, residual)
-        except ValueError as err:
-            raise ConfigError(f"residual on {residual.baseline!r} with env kwargs {env_kwargs}: {err}") from None
-    venv = VecMonitor(SB3VecEnv(vector_env))
+    try:  # e.g. a baseline refusing an env whose actions are not its motor torques
+        return ResidualVectorEnv(vector_env, env_id, residual)
+    except ValueError as err:
+        raise ConfigError(f"residual on {residual.baseline!r} with env kwargs {env_kwargs}: {err}") from None
+
+
+def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None) -> VecEnv:
+    """`make_vector_env` → SB3 adapter → VecMonitor (episode returns for the logger)."""
+    venv = VecMonitor(SB3VecEnv(make_vector_env(env_id, n_envs, seed, env_kwargs, residual)))
     venv.seed(seed)
     return venv
 
