@@ -154,7 +154,8 @@ def agent_spec(env_id: str, label: str, path: str, device: str, env_kwargs: dict
         raise CliError(f"agent {label!r}: its run's env_kwargs are invalid for {env_id}: {err}") from None
     scoring = observation_overrides(env_id, env_kwargs)
     overrides = {key: value for key, value in trained.items() if scoring.get(key) != value}
-    check_agent_fits(label, agent.model, env_id, {**env_kwargs, **overrides}, residual is not None)
+    n_stack = stacked_frames(label, run)
+    check_agent_fits(label, agent.model, env_id, {**env_kwargs, **overrides}, residual is not None, n_stack)
     if residual is None:
         return ControllerSpec(label, lambda venv, a=agent: a, overrides)
 
@@ -165,14 +166,28 @@ def agent_spec(env_id: str, label: str, path: str, device: str, env_kwargs: dict
     return ControllerSpec(label, residual_controller, overrides)
 
 
-def check_agent_fits(label: str, model: Any, env_id: str, env_kwargs: dict[str, Any], residual: bool) -> None:
-    """The agent observes and acts in the shapes of the env it will be scored on (an agent
-    trained on another env, or with other observation keywords, would fail mid-run)."""
+def stacked_frames(label: str, run: dict[str, Any]) -> int:
+    """The frames the agent's run stacked (its config.yml's `frame_stack`; 1 for a model without one)."""
+    from agents.sb3 import ConfigError, frame_stack
+
+    hyperparams = run.get("hyperparams")
+    try:
+        return frame_stack(hyperparams if isinstance(hyperparams, dict) else {})
+    except ConfigError as err:
+        raise CliError(f"agent {label!r}: its run's {err}") from None
+
+
+def check_agent_fits(
+    label: str, model: Any, env_id: str, env_kwargs: dict[str, Any], residual: bool, n_stack: int = 1
+) -> None:
+    """The agent observes (`n_stack` frames of the observation) and acts in the shapes of the env it will be
+    scored on (an agent trained on another env, or with other observation keywords, would fail mid-run)."""
     try:
         observation, action = check_env_kwargs(env_id, env_kwargs)
     except CliError as err:
         raise CliError(f"agent {label!r}: {err}") from None
-    wanted = (observation.shape[0] + action.shape[0],) if residual else observation.shape
+    width = observation.shape[0] + action.shape[0] if residual else observation.shape[0]
+    wanted = (width * n_stack,)
     got = (model.observation_space.shape, model.action_space.shape)
     if got != (wanted, action.shape):
         raise CliError(

@@ -12,6 +12,7 @@ import pytest
 import yaml
 from stable_baselines3.common.vec_env import VecFrameStack
 
+import evaluate
 import train
 from agents.cli import ALGORITHM_NAMES
 from agents.sb3 import ALGORITHMS, AgentController, ConfigError, build_model, frame_stack, load_agent, make_vec_env
@@ -137,3 +138,8 @@ def test_train_trains_and_scores_each_algorithm(algo, tmp_path):
     width = 8 * TINY_ENTRIES[algo].get("frame_stack", 1)
     assert agent.model.observation_space.shape == (width,)
     assert (agent.obs_rms is not None) == ("normalize" in TINY_ENTRIES[algo])
+    # evaluate.py (and through it the leaderboard and the search) scores the run folder with its memory too
+    out = tmp_path / "evaluated"
+    scoring = ["--agent", f"{algo}={run}", "--controllers", "src", "--episodes", "2", "--no-plots", "--out", str(out)]
+    assert evaluate.main(["--env-kwargs", "duration:0.1", *scoring]) == 0
+    assert algo in (out / "scoreboard.md").read_text()
