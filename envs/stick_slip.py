@@ -52,9 +52,17 @@ OBSERVATION = ObservationLayout(
         Block("reference_velocity", "reference velocity ẋ_d", "m/s", VELOCITY_SCALE, 5.0),
         Block("reference_accel", "reference acceleration ẍ_d", "m/s²", ACCEL_SCALE, 5.0),
         Block("velocity", "velocity v", "m/s", VELOCITY_LOG_SCALE, 1.5),
-        Block("previous_action", "previous (clipped) action", "–", 1.0, 1.0),
+        Block(
+            "previous_action",
+            "previous force command u / force_limit (`force` mode: the clipped action)",
+            "–",
+            1.0,
+            1.0,
+        ),
     )
 )
+#: Keywords that set what an action means: an agent is scored on an env built with the values it was trained with.
+ACTION_KEYWORDS = ("action_mode", "force_rate_max")
 
 
 def default_config() -> dict[str, Any]:
@@ -77,6 +85,8 @@ def default_config() -> dict[str, Any]:
         "stribeck_velocity": lugre.stribeck_velocity,
         "stick_velocity": karnopp.stick_velocity,
         "force_limit": 100.0,
+        "action_mode": "force",
+        "force_rate_max": 2000.0,
         "disturbance_amplitude": 0.0,
         "disturbance_frequency": 1.0,
         "disturbance_noise": 0.0,
@@ -144,6 +154,8 @@ VALIDATORS = {
     "stribeck_velocity": number_or_range(1e-5, 0.1),
     "stick_velocity": number(1e-6, 1e-2),
     "force_limit": number(1.0, 1e4),  # voice coils to large linear motors
+    "action_mode": choice(("force", "force_rate")),
+    "force_rate_max": number(1.0, 1e7),  # N/s: from a slow servo amplifier to a force step within 0.1 ms at 1 kN
     "disturbance_amplitude": number(0.0, 100.0),
     "disturbance_frequency": number(0.0, 500.0),  # below the slowest physics' Nyquist rate
     "disturbance_noise": number(0.0, 100.0),
@@ -209,7 +221,7 @@ RESET_DRAWS = 4 * MAX_MOVES + len(PARAMETER_KEYS) + 1
 class Episode(BatchState):
     """Per-episode state besides the plant's: the last command and the metrics' running sums and peaks."""
 
-    previous_action: np.ndarray = batch_field((1,))  # previous (clipped) action
+    previous_action: np.ndarray = batch_field((1,))  # previous force command u / force_limit
     square_sum: np.ndarray = batch_field()  # Σ e² of the true error [m²]
     max_error: np.ndarray = batch_field()  # max |e| of the true error [m]
     effort_sum: np.ndarray = batch_field()  # Σ u² of the actuator force [N²]
@@ -312,10 +324,20 @@ class StickSlipTask(StagedTask):
         wave = cfg["disturbance_amplitude"] * np.sin(2.0 * np.pi * cfg["disturbance_frequency"] * t + self.phase)
         return wave + cfg["disturbance_noise"] * noise
 
+    def command(self, action: np.ndarray) -> np.ndarray:
+        """The force command u / force_limit of a clipped action: the action itself in `force` mode; in
+        `force_rate` the previous command plus a·force_rate_max·dt (velocity form: the env integrates), clipped
+        to ±1."""
+        if self.config["action_mode"] == "force":
+            return action
+        step = self.config["force_rate_max"] * self.dt / self.force_limit
+        return np.clip(self.episode.previous_action + step * action, -1.0, 1.0)
+
     def advance(self, action: np.ndarray) -> StepRecord:
         """Force → physics substeps under the disturbance; then the reference at the period's end
         and the measured error (encoder noise drawn here, after the disturbance noise)."""
-        force = action[:, 0] * self.force_limit
+        command = self.command(action)
+        force = command[:, 0] * self.force_limit
         cfg = self.config
         if cfg["disturbance_noise"] > 0:
             self.streams, u = rng.uniform(self.streams, 1)
@@ -326,7 +348,7 @@ class StickSlipTask(StagedTask):
         for k in range(self.n_substeps):
             t = self.steps * self.dt + k * sub_dt
             self._plant_step(force - self._disturbance(t, noise), sub_dt)
-        self.episode.previous_action[:] = action
+        self.episode.previous_action[:] = command
         return self._measure(slice(None), (self.steps + 1) * self.dt, force, noisy=True)
 
     def _measure(self, index: Any, t: np.ndarray, force: np.ndarray, noisy: bool) -> StepRecord:
@@ -341,7 +363,7 @@ class StickSlipTask(StagedTask):
     def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
         return {
             "reward_error": -np.abs(ERROR_SCALE.encode(record.error)),
-            "reward_effort": -self.config["effort_weight"] * action[:, 0] ** 2,
+            "reward_effort": -self.config["effort_weight"] * (record.force / self.force_limit) ** 2,
         }
 
     def observe(self, index: Any, record: StepRecord | None) -> None:
@@ -443,8 +465,16 @@ class StickSlipEnv(TaskEnv):
 
     ## Action Space
 
-    `Box(-1, 1, (1,), float32)`: the actuator force as a fraction of `force_limit` (100 N).
-    Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
+    `Box(-1, 1, (1,), float32)`, by `action_mode` (highway-env's action types):
+
+    - `"force"` (default): the actuator force u = a·`force_limit` (100 N).
+    - `"force_rate"`: the force's rate of change, u_k = clip(u_(k−1) + a·`force_rate_max`·dt, ±`force_limit`)
+      with u = 0 at the start (the velocity form of a digital servo: the env integrates the command, so a policy
+      of the error alone has integral action); `force_rate_max` 2,000 N/s is 2 N per 1 ms period, several times
+      the jerk of the fastest default move on 1 kg.
+
+    The baselines command the force (`force` mode); a scoreboard builds them their own env beside an agent of
+    another mode. Values outside [−1, 1] are clipped; NaN or inf raise `ValueError`.
 
     ## Observation Space
 
@@ -462,12 +492,13 @@ class StickSlipEnv(TaskEnv):
     | reference velocity ẋ_d | `reference_velocity` | 1 | m/s | / 10 | ±5 |
     | reference acceleration ẍ_d | `reference_accel` | 1 | m/s² | / 20 | ±5 |
     | velocity v | `velocity` | 1 | m/s | sgn(x) log10(1 + abs(x)/1e-06) / 7 | ±1.5 |
-    | previous (clipped) action | `previous_action` | 1 | – | 1 | ±1 |
+    | previous force command u / force_limit (`force` mode: the clipped action) | `previous_action` | 1 | – | 1 | ±1 |
 
     ## Rewards
 
     Per step: −log10(1 + |e|/1 µm)/6 (`info["reward_error"]`: 0 at zero error, −0.05 at
-    1 µm, −0.5 at 1 mm) minus `effort_weight`·a² (`info["reward_effort"]`, weight 1e-3).
+    1 µm, −0.5 at 1 mm) minus `effort_weight`·(u/`force_limit`)² (`info["reward_effort"]`, weight 1e-3; in
+    `force` mode u/`force_limit` is the clipped action).
 
     ## Starting State
 
@@ -507,6 +538,8 @@ class StickSlipEnv(TaskEnv):
     | `coulomb`, `static`, `stribeck_velocity` | 1, 1.5, 0.001 | F_c, F_s [N], v_s [m/s] (Karnopp uses F_c, F_s and σ2 as F_v) | [0, 100], [0, 100] with static ≥ coulomb, [1e-5, 0.1] |
     | `stick_velocity` | 0.000855 | Karnopp's stick band D_v [m/s] | [1e-6, 0.01] |
     | `force_limit` | 100 | actuator force limit [N] [assumed] | [1, 1e4] |
+    | `action_mode` | `"force"` | what the action commands: the force, or its rate (`"force_rate"`) | the listed values |
+    | `force_rate_max` | 2000 | the force rate at a = ±1 in `force_rate` mode [N/s] | [1, 1e7] |
     | `disturbance_amplitude`, `disturbance_frequency` | 0, 1 | e_d sinusoid [N, Hz] | [0, 100], [0, 500] |
     | `disturbance_noise` | 0 | bounded uniform e_d noise ±N, held per control step | [0, 100] |
     | `position_noise_std` | 0 | encoder noise on the measured position [m] | [0, 1e-3] |
