@@ -1,11 +1,12 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
 # action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
-# configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method`
-# and on `lambda_method_dyc` ±10 %) and two experimental agents: on MinimumTime-v0, which has no default agent,
-# the best one (PPO with the slip-ratio action at 100 Hz, the prior map's braking-limit speed and the shaped
-# reward, configs/experimental/ppo-braking-limit.yml), and on Cornering-v0, whose defaults are residuals, the
-# slip-ratio PPO with the env's path follower steering (configs/experimental/ppo-slip-target.yml); 3 training
-# seeds each, the in-distribution test set (`default`, seeds 1000+) and the held-out one (`test`, seeds 2000+).
+# configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method_dyc`
+# ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and two experimental
+# agents: on MinimumTime-v0, which has no default agent, the best one (PPO with the slip-ratio action at 100 Hz,
+# the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml), and on
+# Cornering-v0, whose defaults are residuals, the slip-ratio PPO with the env's path follower steering
+# (configs/experimental/ppo-slip-target.yml); 3 training seeds each, the in-distribution test set (`default`, seeds
+# 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on

@@ -26,6 +26,9 @@ chassis/Cornering-v0:
   # per-step rewards (speed gained or lost, distance, lateral error): γ = 0.99 (horizon ≈
   # 100 steps = 0.2 s, the slip and yaw dynamics' time scale). Train one agent per scenario:
   # --env-kwargs scenario:'traction' (or 'braking'). docs/results.md records the 11-minute runs.
+  # Around `lambda_method_dyc` (--residual lambda_method_dyc) it is above conventional, the env's reference, on
+  # the leaderboard's `default` set (0.969 against 0.960); around `lambda_method` it is 0.0005 below it (0.959,
+  # worse on 181 of 192 episodes), so that pairing is scored on the leaderboard but is not a default.
   n_envs: 32
   n_timesteps: !!float 1e6
   policy: MlpPolicy
