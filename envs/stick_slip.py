@@ -40,6 +40,7 @@ METRICS = (
     "final_dwell_error_um",
     *(f"dwell_{k + 1}_error_um" for k in range(REPORTED_DWELLS)),
     "control_effort",
+    "runaway",
 )
 
 #: The observation. Errors and velocities are log-scaled so that 1 µm and 1 m both give a signal. No
@@ -92,6 +93,7 @@ def default_config() -> dict[str, Any]:
         "disturbance_noise": 0.0,
         "position_noise_std": 0.0,
         "effort_weight": 1e-3,
+        "runaway_error": None,
         "policy_frequency": 1000,
         "simulation_frequency": 10000,
     }
@@ -161,6 +163,7 @@ VALIDATORS = {
     "disturbance_noise": number(0.0, 100.0),
     "position_noise_std": number(0.0, 1e-3),  # 1 nm … 1 mm encoders
     "effort_weight": number(0.0, 10.0),
+    "runaway_error": optional(number(1e-6, 100.0)),
     "policy_frequency": number(10, 100000, integer=True),
     "simulation_frequency": number(1000, 100000, integer=True),
 }
@@ -226,6 +229,7 @@ class Episode(BatchState):
     max_error: np.ndarray = batch_field()  # max |e| of the true error [m]
     effort_sum: np.ndarray = batch_field()  # Σ u² of the actuator force [N²]
     dwell_max: np.ndarray = batch_field((MAX_MOVES,))  # max |e| during each dwell [m]
+    runaway: np.ndarray = batch_field()  # 1 once the episode has ended on the runaway bound
 
 
 @dataclass
@@ -251,6 +255,12 @@ class StickSlipTask(StagedTask):
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         self.force_limit = config["force_limit"]
+        # A runaway is charged every step it cuts off at the worst reward inside the bound, so ending an episode
+        # that way never pays more than staying within it.
+        bound = config["runaway_error"]
+        self.runaway_cost = (
+            0.0 if bound is None else float(ERROR_SCALE.encode(np.array(bound))) + config["effort_weight"]
+        )
         self.dt_column = np.full(num_envs, self.dt)
         self.state = PlantState.zeros(num_envs)
         self.streams = rng.seed_states(np.arange(num_envs))
@@ -364,7 +374,18 @@ class StickSlipTask(StagedTask):
         return {
             "reward_error": -np.abs(ERROR_SCALE.encode(record.error)),
             "reward_effort": -self.config["effort_weight"] * (record.force / self.force_limit) ** 2,
+            "reward_runaway": np.where(self.ran_away(record), -self.runaway_cost * (self.max_steps - self.steps), 0.0),
         }
+
+    def ran_away(self, record: StepRecord) -> np.ndarray:
+        """Rows whose true error has passed `runaway_error` (none without the bound)."""
+        bound = self.config["runaway_error"]
+        if bound is None:
+            return np.zeros(self.num_envs, dtype=bool)
+        return np.abs(record.x_ref - self.state.position) > bound
+
+    def terminated(self, record: StepRecord) -> np.ndarray:
+        return self.ran_away(record)
 
     def observe(self, index: Any, record: StepRecord | None) -> None:
         """Reference and sensors → scaled observation rows `index`; the observation returned by
@@ -399,6 +420,7 @@ class StickSlipTask(StagedTask):
         column = np.maximum(dwell, 0)
         current = episode.dwell_max[rows, column]
         episode.dwell_max[rows, column] = np.where(in_dwell, np.maximum(current, true_error), current)
+        episode.runaway = np.maximum(episode.runaway, self.ran_away(record))
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period."""
@@ -420,6 +442,7 @@ class StickSlipTask(StagedTask):
         for k in range(REPORTED_DWELLS):
             metrics[f"dwell_{k + 1}_error_um"] = dwell[:, k] if k < used else np.full(len(index), np.nan)
         metrics["control_effort"] = np.sqrt(episode.effort_sum / steps)
+        metrics["runaway"] = episode.runaway.copy()
         return metrics
 
     def trace_signals(self) -> dict[str, np.ndarray]:
@@ -498,7 +521,10 @@ class StickSlipEnv(TaskEnv):
 
     Per step: −log10(1 + |e|/1 µm)/6 (`info["reward_error"]`: 0 at zero error, −0.05 at
     1 µm, −0.5 at 1 mm) minus `effort_weight`·(u/`force_limit`)² (`info["reward_effort"]`, weight 1e-3; in
-    `force` mode u/`force_limit` is the clipped action).
+    `force` mode u/`force_limit` is the clipped action). With `runaway_error` set, the step the true error passes
+    it ends the episode and charges `info["reward_runaway"]`: every step cut off at the worst reward inside the
+    bound, so running away never pays (a training aid: without it a runaway mass saturates the log error and
+    gives the policy no gradient back; the default has no bound, and scoring uses the default).
 
     ## Starting State
 
@@ -508,11 +534,12 @@ class StickSlipEnv(TaskEnv):
 
     ## Episode End
 
-    Truncation at the end of the last move's dwell (16 s for `reference="paper"`); no
-    termination. At the last step `info["episode_metrics"]` holds `rms_error_um`,
+    Truncation at the end of the last move's dwell (16 s for `reference="paper"`); termination only
+    on the runaway bound, if `runaway_error` is set. At the last step `info["episode_metrics"]` holds `rms_error_um`,
     `max_error_um` (true position, over the episode), `dwell_error_um` (max |e| during any
     dwell), `final_dwell_error_um`, `dwell_1_error_um` … `dwell_4_error_um` (NaN for dwells
-    the reference does not have) and `control_effort` (RMS force, N). There is no
+    the reference does not have), `control_effort` (RMS force, N) and `runaway` (1 if the episode
+    ended on the runaway bound: its error metrics then cover the steps it ran). There is no
     physical-limit oracle: zero error is the ideal.
 
     ## Score
@@ -544,6 +571,7 @@ class StickSlipEnv(TaskEnv):
     | `disturbance_noise` | 0 | bounded uniform e_d noise ±N, held per control step | [0, 100] |
     | `position_noise_std` | 0 | encoder noise on the measured position [m] | [0, 1e-3] |
     | `effort_weight` | 1e-3 | weight of the effort penalty | [0, 10] |
+    | `runaway_error` | `None` | true error [m] past which an episode ends as a runaway (`None`: never) | `None` or [1e-6, 100] |
     | `policy_frequency`, `simulation_frequency` | 1000, 10000 | control and physics rates in Hz, a whole multiple | integer [10, 1e5], integer [1e3, 1e5] |
 
     Every plant parameter takes a number or a (lo, hi) range drawn per episode. Invalid or

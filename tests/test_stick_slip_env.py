@@ -66,6 +66,49 @@ def test_force_moves_the_mass_and_effort_is_penalised():
     assert info["reward_effort"] == pytest.approx(-0.01 * 0.1**2)
 
 
+def full_force_episode(env) -> tuple[list[float], list[dict], bool]:
+    """Full force until the episode ends: the true errors [m], the infos, and whether it terminated."""
+    env.reset(seed=0)
+    errors, infos = [], []
+    while True:
+        _, _, terminated, truncated, info = env.step(np.ones(1))
+        errors.append(env.unwrapped.task.trace_signals()["error_um"][0] * 1e-6)
+        infos.append(info)
+        if terminated or truncated:
+            return errors, infos, terminated
+
+
+def test_without_a_runaway_bound_a_runaway_mass_runs_to_the_end():
+    errors, infos, terminated = full_force_episode(StickSlipEnv(moves=1, move_duration=0.5, dwell_time=0.5))
+    assert not terminated and len(errors) == 1000 and abs(errors[-1]) > 1.0
+    assert infos[-1]["episode_metrics"]["runaway"] == 0.0
+    assert all(info["reward_runaway"] == 0.0 for info in infos)
+
+
+def test_a_runaway_ends_the_episode_and_is_charged_every_step_it_cuts_off():
+    env = StickSlipEnv(moves=1, move_duration=0.5, dwell_time=0.5, runaway_error=0.01)
+    errors, infos, terminated = full_force_episode(env)
+    assert terminated and abs(errors[-1]) > 0.01 and max(abs(e) for e in errors[:-1]) <= 0.01
+    worst_inside = np.log10(1 + 0.01 / 1e-6) / 6 + 1e-3  # the error at the bound and full effort
+    assert infos[-1]["reward_runaway"] == pytest.approx(-worst_inside * (1000 - len(errors)), rel=1e-12)
+    assert all(info["reward_runaway"] == 0.0 for info in infos[:-1])
+    assert infos[-1]["episode_metrics"]["runaway"] == 1.0
+    # Every step driven within the bound (here at full force, the costliest effort) earned more than the charge.
+    assert min(info["reward_error"] + info["reward_effort"] for info in infos[:-1]) > -worst_inside
+
+
+def test_a_vector_env_restarts_a_runaway_row_and_counts_it_once():
+    vec = StickSlipVectorEnv(2, moves=1, move_duration=0.5, dwell_time=0.5, runaway_error=0.01)
+    vec.reset(seed=0)
+    for _ in range(40):
+        _, _, terminated, _, info = vec.step(np.array([[1.0], [0.0]]))
+        if terminated.any():
+            break
+    assert terminated.tolist() == [True, False]
+    assert info["final_info"]["episode_metrics"]["runaway"][0] == 1.0
+    assert vec.unwrapped.task.episode.runaway.tolist() == [0.0, 0.0]  # the new episode starts afresh
+
+
 def test_invalid_input_is_rejected_with_a_clear_message():
     for kwargs, words in (
         ({"friction_model": "dahl"}, "friction_model"),
@@ -147,6 +190,8 @@ def test_integration_at_the_default_substep_matches_a_fine_explicit_reference():
         ({"force_limit": 1e5}, "force_limit"),
         ({"disturbance_frequency": 1000.0}, "disturbance_frequency"),
         ({"position_noise_std": 0.01}, "position_noise_std"),
+        ({"runaway_error": 0.0}, "runaway_error"),
+        ({"force_rate_max": 1e8}, "force_rate_max"),
     ],
 )
 def test_parameters_out_of_their_physical_range_are_refused(kwargs, key):
