@@ -47,6 +47,8 @@ envs:
     test_sets: *sets
   chassis/StickSlip-v0:
     algos: ["residual:adaptive", "residual:lugre_observer"]
+    agents:
+      sac_14min: {algo: sac, timesteps: 4000000, time_budget: 840}
     residual_scale: 0.05
     eval_freq: 200000
     seeds: [0, 1, 2]

@@ -27,3 +27,24 @@ chassis/PreviewSuspension-v0:
   learning_rate: !!float 3e-4
   ent_coef: auto_0.01
   policy_kwargs: "dict(net_arch=[128, 128])"
+
+chassis/StickSlip-v0:
+  # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps). It learns slowly in
+  # timesteps: at 120 s (0.3-0.5 M timesteps) it was below pid (score -0.28 on the leaderboard); one seed at 600 s
+  # (2.67 M timesteps, its periodic evaluations still falling at the end) scored 0.297 on `default`, above
+  # `adaptive`, and 0.250 on `test`, above every baseline (docs/results.md, the seventh round). n_timesteps is
+  # what 14 minutes train here.
+  n_envs: 64
+  n_timesteps: !!float 4e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 1000000
+  learning_starts: 10000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 4
+  gamma: 0.99
+  tau: 0.005
+  learning_rate: !!float 3e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[64, 64])"
