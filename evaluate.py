@@ -178,7 +178,7 @@ def stacked_frames(label: str, run: dict[str, Any]) -> int:
 
 
 def check_agent_fits(
-    label: str, model: Any, env_id: str, env_kwargs: dict[str, Any], residual: bool, n_stack: int = 1
+    label: str, model: Any, env_id: str, env_kwargs: dict[str, Any], residual: bool, n_stack: int
 ) -> None:
     """The agent observes (`n_stack` frames of the observation) and acts in the shapes of the env it will be
     scored on (an agent trained on another env, or with other observation keywords, would fail mid-run)."""

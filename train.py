@@ -562,11 +562,11 @@ def stage_env(run: dict[str, Any], stage: int) -> tuple[Any, int]:
 
 
 def check_stages(run: dict[str, Any], built: int) -> None:
-    """Build and reset every curriculum stage's env but `built` (the training env's) before training:
-    a keyword that fails only at a reset fails now, not at the stage change."""
+    """Build and reset every curriculum stage's env and the run's own task's but `built` (the training env's)
+    before training: a keyword or seed that fails only at a reset fails now, not at the stage change."""
     from agents.sb3 import ConfigError
 
-    for k in range(len(curriculum(run))):
+    for k in range(len(curriculum(run)) + 1):
         if k != built:
             try:
                 stage_env(run, k)[0].close()
@@ -574,31 +574,40 @@ def check_stages(run: dict[str, Any], built: int) -> None:
                 raise CliError(f"curriculum stage {k}: {err}") from None
 
 
-def check_curriculum(run: dict[str, Any]) -> None:
-    """Each curriculum stage's keywords build the env and leave what the agent observes and commands as the
-    run's (`envs.observation_keywords`, whether a stage sets them or its scenario does)."""
+def check_curriculum(run: dict[str, Any], spaces: tuple[Any, Any]) -> None:
+    """Each curriculum stage's keywords build the env with the run's observation and action `spaces` and leave
+    what the agent observes and commands as the run's (`envs.observation_keywords`, whether a stage sets them or
+    its scenario does)."""
     from envs import observation_overrides
 
     stages = curriculum(run)
     for k in range(len(stages)):
         env_kwargs = stage_kwargs(stages, k, run["env_kwargs"])
         try:
-            check_env_kwargs(run["env"], env_kwargs)
+            theirs = check_env_kwargs(run["env"], env_kwargs)
         except CliError as err:
             raise CliError(f"curriculum stage {k}: {err}") from None
-        mine, theirs = (
+        mine, staged = (
             observation_overrides(run["env"], run["env_kwargs"]),
             observation_overrides(run["env"], env_kwargs),
         )
-        changed = [f"{key}={theirs[key]!r}" for key in mine if theirs[key] != mine[key]]
-        if changed:
+        changed = [key for key in mine if staged[key] != mine[key]]
+        if changed or theirs != spaces:
+            what = ", ".join(f"{key}={staged[key]!r} (the run's {mine[key]!r})" for key in changed) or "its spaces"
             raise CliError(
-                f"curriculum stage {k}: {', '.join(changed)} would change what the agent observes or commands "
-                f"(the run has {', '.join(f'{key}={mine[key]!r}' for key in mine if theirs[key] != mine[key])}); a stage "
-                "may change the task, not the observation or the action"
+                f"curriculum stage {k}: {what} would change what the agent observes or commands; a stage may "
+                "change the task, not the observation or the action"
             )
-    if stages:
-        check_seed_range("--seed", stage_seed(run, len(stages)), int(run["n_envs"]))
+    if not stages:
+        return
+    if int(run["n_envs"]) > STAGE_SEED_STRIDE:
+        raise CliError(f"a curriculum seeds each stage's envs {STAGE_SEED_STRIDE:,} apart: at most that many --n-envs")
+    check_seed_range("--seed", stage_seed(run, len(stages)), int(run["n_envs"]))
+    if stages[-1].until >= int(run["n_timesteps"]):
+        print(
+            f"note: the curriculum's stages take {stages[-1].until:,} timesteps of the run's {int(run['n_timesteps']):,}: "
+            "it ends before the run trains on its own keywords"
+        )
 
 
 def training_seed(run: dict[str, Any]) -> int:
@@ -759,8 +768,7 @@ def check_run(run: dict[str, Any], score_episodes: int) -> None:
 
     check_output_folder(run["run_dir"], "--resume" if run.get("resumed") else "--log-folder")
     check_seed_range("--seed", training_seed(run), int(run["n_envs"]))
-    check_env_kwargs(run["env"], run["env_kwargs"])
-    check_curriculum(run)
+    check_curriculum(run, check_env_kwargs(run["env"], run["env_kwargs"]))
     if residual_spec(run) is not None:
         try:
             residual_spec(run).check(run["env"])

@@ -14,7 +14,8 @@ Every stage's env is built and reset before training starts (a bad keyword fails
 stage named) and must have the run's observation and action spaces. At a stage change, at the start
 of a collection, the training env is replaced below its wrappers: the observation statistics of
 VecNormalize carry over, the running episodes end (the policy starts new ones from the stage's
-reset), and SB3's last observation is replaced by that reset's. A resumed run continues in the
+reset; an off-policy agent's replay buffer marks their last transitions as truncated), and SB3's last
+observation is replaced by that reset's. A resumed run continues in the
 stage its timesteps are in. The periodic evaluations and the final scoreboard use the run's own
 keywords throughout.
 """
@@ -108,6 +109,10 @@ def curriculum_callback(stages: tuple[Stage, ...], venv: Any, make_stage: Callab
             if due == self.stage:
                 return
             vector_env, seed = make_stage(due)
+            buffer = getattr(self.model, "replay_buffer", None)
+            if buffer is not None and (buffer.pos > 0 or buffer.full):
+                # The running episodes end here: n-step returns must not run on into the new stage's.
+                buffer.timeouts[(buffer.pos - 1) % buffer.buffer_size] = True
             adapter.vector_env.close()
             adapter.vector_env = vector_env
             adapter.seed(seed)

@@ -420,7 +420,13 @@ class StickSlipTask(StagedTask):
         column = np.maximum(dwell, 0)
         current = episode.dwell_max[rows, column]
         episode.dwell_max[rows, column] = np.where(in_dwell, np.maximum(current, true_error), current)
-        episode.runaway = np.maximum(episode.runaway, self.ran_away(record))
+        ran_away = self.ran_away(record)
+        episode.runaway = np.maximum(episode.runaway, ran_away)
+        # The dwells a runaway does not reach carry the error it ended with: left at 0 they would read as perfect.
+        unreached = used & (np.arange(MAX_MOVES) > dwell[:, None]) & ran_away[:, None]
+        episode.dwell_max[:] = np.where(
+            unreached, np.maximum(episode.dwell_max, true_error[:, None]), episode.dwell_max
+        )
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period."""
@@ -524,7 +530,7 @@ class StickSlipEnv(TaskEnv):
     `force` mode u/`force_limit` is the clipped action). With `runaway_error` set, the step the true error passes
     it ends the episode and charges `info["reward_runaway"]`: every step cut off at the worst reward inside the
     bound, so running away never pays (a training aid: without it a runaway mass saturates the log error and
-    gives the policy no gradient back; the default has no bound, and scoring uses the default).
+    gives the policy no gradient back; the default has no bound, and the leaderboard scores on the default).
 
     ## Starting State
 
@@ -539,7 +545,7 @@ class StickSlipEnv(TaskEnv):
     `max_error_um` (true position, over the episode), `dwell_error_um` (max |e| during any
     dwell), `final_dwell_error_um`, `dwell_1_error_um` … `dwell_4_error_um` (NaN for dwells
     the reference does not have), `control_effort` (RMS force, N) and `runaway` (1 if the episode
-    ended on the runaway bound: its error metrics then cover the steps it ran). There is no
+    ended on the runaway bound: the dwells it did not reach then carry the error it ended with). There is no
     physical-limit oracle: zero error is the ideal.
 
     ## Score

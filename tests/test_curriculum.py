@@ -59,6 +59,10 @@ class StageLog(list):
 
     model = None
 
+    def __init__(self) -> None:
+        super().__init__()
+        self.statistics: list = []  # the model's VecNormalize at each entry
+
 
 @pytest.fixture
 def stage_log(monkeypatch):
@@ -72,6 +76,7 @@ def stage_log(monkeypatch):
             switch()
             log.model = callback.model
             log.append((callback.model.num_timesteps, venv.unwrapped.vector_env.config["duration"]))
+            log.statistics.append(callback.model.get_vec_normalize_env())
 
         callback._switch_if_due = logged
         return callback
@@ -85,11 +90,22 @@ def train_args(conf: str, tmp_path: Path, timesteps: int, eval_freq: int = 128) 
     return flags + ["--eval-episodes", "2", "--score-episodes", "0", "--env-kwargs", "duration:0.1", "--no-progress"]
 
 
-def test_train_switches_stages_at_their_timesteps_and_resumes_in_the_stage_it_stopped_in(tmp_path, stage_log):
+def test_train_switches_stages_at_their_timesteps_and_resumes_in_the_stage_it_stopped_in(
+    tmp_path, stage_log, monkeypatch
+):
+    built = []
+    stage_env = train.stage_env
+    monkeypatch.setattr(train, "stage_env", lambda run, k: (built.append(k), stage_env(run, k))[1])
     conf = conf_file(tmp_path / "conf.yml", {**TINY_PPO, "curriculum": STAGES})
     assert train.main(train_args(conf, tmp_path, 384)) == 0
     # The training start's check, then one per rollout: 0, 128 in stage 0, 256 in stage 1.
     assert stage_log == [(0, 0.3), (0, 0.3), (128, 0.3), (256, 0.2)]
+    # Before training, stage 1 and the run's own task were built and reset (stage 0 is the training env); then
+    # stage 1 at its change.
+    assert built == [1, 2, 1]
+    # One VecNormalize throughout: its statistics carry over the change and keep counting.
+    statistics = stage_log.statistics
+    assert all(s is statistics[0] for s in statistics) and statistics[0].obs_rms.count > 384
     run = tmp_path / "logs" / "ppo" / "chassis_Traction-v0_1"
     config = yaml.safe_load((run / "config.yml").read_text())
     assert config["env_kwargs"] == {"duration": 0.1}  # evaluations and the scoreboard: the run's own task
@@ -113,18 +129,35 @@ def test_an_off_policy_agent_stores_the_new_stages_raw_observations(tmp_path, st
     expected, _ = gym.make_vec(ENV, num_envs=2, vectorization_mode="vector_entry_point", duration=0.1).reset(
         seed=[first, first + 1]
     )
-    stored = stage_log.model.replay_buffer.observations  # (step, env, observation)
-    assert np.allclose(stored[32], expected)  # 64 timesteps of 2 envs: the switch's transition is the 33rd
-    assert not np.allclose(stored[31], expected)
+    buffer = stage_log.model.replay_buffer
+    assert np.allclose(buffer.observations[32], expected)  # 64 timesteps of 2 envs: the switch's transition is the 33rd
+    assert not np.allclose(buffer.observations[31], expected)
+    # The episodes the change cut end at their last stored transition: n-step returns stop there, bootstrapped.
+    assert buffer.timeouts[31].all() and not buffer.timeouts[30].any() and not buffer.dones[31].any()
+
+
+def test_a_curriculum_longer_than_the_run_is_noted_and_too_many_envs_are_refused(tmp_path, capsys):
+    run = {"env": ENV, "env_kwargs": {}, "hyperparams": {"curriculum": STAGES}, "seed": 0, "n_envs": 2}
+    spaces = train.check_env_kwargs(ENV, {})
+    train.check_curriculum({**run, "n_timesteps": 512}, spaces)
+    assert "note: the curriculum's stages take 512 timesteps of the run's 512" in capsys.readouterr().out
+    train.check_curriculum({**run, "n_timesteps": 513}, spaces)
+    assert capsys.readouterr().out == ""
+    with pytest.raises(train.CliError, match="at most that many --n-envs"):
+        train.check_curriculum({**run, "n_timesteps": 513, "n_envs": STAGE_SEED_STRIDE + 1}, spaces)
 
 
 @pytest.mark.parametrize(
     "env_id, stage, message",
     [
         (ENV, {"duration": -1.0}, "curriculum stage 0: invalid env kwargs for chassis/Traction-v0"),
-        (ENV, {"action_mode": "slip_target"}, "curriculum stage 0: action_mode='slip_target' would change"),
+        (
+            ENV,
+            {"action_mode": "slip_target"},
+            "curriculum stage 0: action_mode='slip_target' (the run's 'torque') would",
+        ),
         (ENV, {"scenario": "tab15"}, "vehicle="),
-        ("chassis/MinimumTime-v0", {"braking_limit_feature": True}, "braking_limit_feature=True would change"),
+        ("chassis/MinimumTime-v0", {"braking_limit_feature": True}, "braking_limit_feature=True (the run's False)"),
     ],
 )
 def test_a_stage_that_fails_the_env_or_changes_its_spaces_is_one_line_before_any_work(
@@ -145,5 +178,5 @@ def test_the_readmes_curriculum_example_passes_train_pys_checks():
     block = readme.split("A curriculum: `curriculum:`", 1)[1].split("```yaml\n", 1)[1].split("```", 1)[0]
     [(env_id, entry)] = yaml.safe_load(block).items()
     run = {"env": env_id, "env_kwargs": entry["env_kwargs"], "hyperparams": entry, "seed": 0, "n_envs": 4}
-    train.check_curriculum(run)
+    train.check_curriculum({**run, "n_timesteps": 10**7}, train.check_env_kwargs(env_id, entry["env_kwargs"]))
     assert len(train.curriculum(run)) == 2

@@ -40,6 +40,7 @@ CHECKED = {
     "chassis/StickSlip-v0": [
         {"scenario": "step"},
         {"friction_model": "karnopp", "disturbance_noise": 0.1, "position_noise_std": 1e-7},
+        {"scenario": "step", "action_mode": "force_rate", "runaway_error": 1e-4},
     ],
     "chassis/PreviewSuspension-v0": [
         {},
@@ -118,6 +119,8 @@ EQUIVALENCE_EXTRA = {
     # The reward reads the passive twin's running episode sums; the force mode's conversion reads the
     # noisy observation's deflection rate.
     "chassis/PreviewSuspension-v0": {"reward_relative_to_passive": True, "action_mode": "damping_force"},
+    # The force command is per-row state the rate integrates; the runaway bound ends episodes by termination.
+    "chassis/StickSlip-v0": {"action_mode": "force_rate", "runaway_error": 2e-4},
 }
 
 

@@ -84,10 +84,14 @@ def test_invalid_action_keywords_are_refused_naming_them():
         gym.make(ENV_ID, force_rate_max=0.0)
 
 
-def test_an_agent_is_scored_in_the_action_mode_it_was_trained_in():
+def test_the_action_keywords_are_carried_from_training_to_scoring():
+    """What evaluate.py and the leaderboard rebuild an agent's env with: the keywords where its training env's
+    resolved values differ from the scoring env's (here the default's force mode)."""
     assert envs.observation_keywords(ENV_ID) == ("action_mode", "force_rate_max")
     trained = envs.observation_overrides(ENV_ID, {"action_mode": "force_rate", "force_rate_max": 500.0})
-    assert trained == {"action_mode": "force_rate", "force_rate_max": 500.0}
+    scoring = envs.observation_overrides(ENV_ID, {"scenario": "test"})
+    assert scoring == {"action_mode": "force", "force_rate_max": 2000.0}
+    assert {key: value for key, value in trained.items() if scoring[key] != value} == trained
 
 
 def test_every_baseline_and_residual_refuses_a_force_rate_env():

@@ -92,9 +92,12 @@ def test_a_runaway_ends_the_episode_and_is_charged_every_step_it_cuts_off():
     worst_inside = np.log10(1 + 0.01 / 1e-6) / 6 + 1e-3  # the error at the bound and full effort
     assert infos[-1]["reward_runaway"] == pytest.approx(-worst_inside * (1000 - len(errors)), rel=1e-12)
     assert all(info["reward_runaway"] == 0.0 for info in infos[:-1])
-    assert infos[-1]["episode_metrics"]["runaway"] == 1.0
-    # Every step driven within the bound (here at full force, the costliest effort) earned more than the charge.
-    assert min(info["reward_error"] + info["reward_effort"] for info in infos[:-1]) > -worst_inside
+    metrics = infos[-1]["episode_metrics"]
+    assert metrics["runaway"] == 1.0
+    # It ran away before its only dwell: the dwell carries the error it ended with, not a perfect 0.
+    ended_with = abs(errors[-1]) * 1e6
+    assert metrics["dwell_error_um"] == metrics["dwell_1_error_um"] == pytest.approx(ended_with, rel=1e-9)
+    assert metrics["dwell_error_um"] > 0.01 * 1e6
 
 
 def test_a_vector_env_restarts_a_runaway_row_and_counts_it_once():
