@@ -18,8 +18,8 @@ envs:
       test: {episodes: 8, seed: 2000, env_kwargs: {scenario: test, duration: 0.5}}
   chassis/StickSlip-v0:
     algos: []
-    agents:  # plain PPO's block is not a default (configs/experimental/ppo.yml); the machinery is what is tested
-      ppo_experimental: {algo: ppo, conf_file: configs/experimental/ppo.yml}
+    agents:  # a block through an explicit conf_file: the machinery is what is tested
+      ppo_conf_file: {algo: ppo, conf_file: configs/ppo.yml}
     seeds: [0]
     timesteps: 2048
     n_envs: 8

@@ -1,7 +1,8 @@
 # PPO hyperparameters of the residual agents (train.py --residual BASELINE reads this file unless -c is
 # given): the agent's correction is added to the baseline's action (agents/residual.py). The blocks are
-# the ones the residual agents were measured with (docs/results.md, docs/leaderboard.md); plain PPO on the
-# same blocks is not a default (configs/experimental/ppo.yml says why).
+# the ones the residual agents were measured with (docs/results.md, docs/leaderboard.md). Plain PPO on the
+# Cornering-v0 block is not a default (configs/experimental/ppo.yml says why); on StickSlip-v0 it is, with a
+# runaway bound (configs/ppo.yml).
 
 chassis/StickSlip-v0:
   # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward

@@ -45,6 +45,29 @@ chassis/TireWorkload-v0:
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
 
+chassis/StickSlip-v0:
+  # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward
+  # is a per-step log error, so γ = 0.99 (horizon ≈ 100 steps = 0.1 s, the closed loop's
+  # time scale). Small initial exploration: ±100 N actions, friction of 1–1.5 N. Trained without a bound (and at
+  # 120 s) it ran the mass away at once (score -0.94): a runaway saturates the log error and leaves no gradient
+  # back. With runaway_error 0.01 an episode ends when the error passes 1 cm, charged every step it cuts off; one
+  # seed at 600 s (4.85 M timesteps) then scored 0.307 on `default` and 0.295 on `test`, scored as ever on the env
+  # without the bound (docs/results.md, the seventh round). n_timesteps is what 10 minutes train here.
+  env_kwargs: {runaway_error: 0.01}
+  n_envs: 64
+  n_timesteps: !!float 5e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+
 chassis/PreviewSuspension-v0:
   # 50 Hz valve commands, 20 s episodes (1,000 steps) on a random surface at 8 km/h. The
   # preview reaches 2.3 s ahead and the body modes ring for ~1 s, so γ = 0.99 (horizon

@@ -289,8 +289,6 @@ def test_stick_slip_trains_and_scores_on_a_tiny_budget(tmp_path):
         [
             "--env",
             "chassis/StickSlip-v0",
-            "-c",
-            str(ROOT / "configs" / "experimental" / "ppo.yml"),
             "-n",
             "1024",
             "--n-envs",

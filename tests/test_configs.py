@@ -66,7 +66,7 @@ def test_a_default_file_holds_no_block_of_the_experimental_one():
 def test_an_env_without_a_default_block_is_refused_with_a_pointer(tmp_path):
     from agents.sb3 import ConfigError
 
-    with pytest.raises(ConfigError, match=r"no entry for 'chassis/StickSlip-v0' \(configs/experimental/ppo.yml"):
-        load_hyperparams("ppo", "chassis/StickSlip-v0")
+    with pytest.raises(ConfigError, match=r"no entry for 'chassis/Cornering-v0' \(configs/experimental/ppo.yml"):
+        load_hyperparams("ppo", "chassis/Cornering-v0")
     # A residual agent reads its own file, which has the block.
-    assert load_hyperparams("ppo", "chassis/StickSlip-v0", residual=True)["n_envs"] == 64
+    assert load_hyperparams("ppo", "chassis/Cornering-v0", residual=True)["n_envs"] == 32

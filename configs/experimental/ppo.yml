@@ -1,7 +1,6 @@
 # PPO blocks measured worse than the env's reference controller on its own training distribution
 # (the standard leaderboard, 3 seeds at 120 s, `default` set; docs/results.md, "Configs that are not defaults"):
 #   chassis/MinimumTime-v0: fails the maneuver (score 0.017 against bang_bang_estimated's 0.908)
-#   chassis/StickSlip-v0: diverges (score -0.94: the dwell error of pid or worse)
 #   chassis/Cornering-v0: leaves the path (score 0.016 against conventional's 0.960)
 # They are not defaults: train.py uses them only when asked, e.g.
 #   python train.py --algo ppo --env chassis/MinimumTime-v0 -c configs/experimental/ppo.yml
@@ -31,24 +30,6 @@ chassis/MinimumTime-v0:
   use_sde: true
   sde_sample_freq: 64
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
-
-chassis/StickSlip-v0:
-  # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward
-  # is a per-step log error, so γ = 0.99 (horizon ≈ 100 steps = 0.1 s, the closed loop's
-  # time scale). Small initial exploration: ±100 N actions, friction of 1–1.5 N.
-  n_envs: 64
-  n_timesteps: !!float 2e6
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': True}"
-  n_steps: 256
-  batch_size: 4096
-  n_epochs: 5
-  gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: !!float 3e-4
-  clip_range: 0.2
-  ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
 
 chassis/Cornering-v0:
   # 500 Hz control (slip control needs it), sections of 0.6–1.2 s (300–600 steps). Dense
