@@ -15,7 +15,7 @@
 # Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
-# runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint) and StickSlip-v0's PPO (5 M
+# runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint) and StickSlip-v0's PPO (10 M
 # timesteps). The 45 runs and the scoring take about 110–160 minutes there, by the machine's speed on the day (the
 # last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 50).
 # docs/leaderboard.md is this suite's report on that machine.
@@ -49,7 +49,7 @@ envs:
   chassis/StickSlip-v0:
     algos: ["residual:adaptive", "residual:lugre_observer"]
     agents:
-      ppo_10min: {algo: ppo, timesteps: 5000000, time_budget: 600}
+      ppo_10min: {algo: ppo, timesteps: 10000000, time_budget: 600}
       sac_14min: {algo: sac, timesteps: 4000000, time_budget: 840}
     residual_scale: 0.05
     eval_freq: 200000

@@ -30,9 +30,9 @@ chassis/PreviewSuspension-v0:
 
 chassis/StickSlip-v0:
   # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps). It learns slowly in
-  # timesteps: at 120 s (0.3-0.5 M timesteps) it was below pid (score -0.28 on the leaderboard); one seed at 600 s
-  # (2.67 M timesteps, its periodic evaluations still falling at the end) scored 0.297 on `default`, above
-  # `adaptive`, and 0.250 on `test`, above every baseline (docs/results.md, the seventh round). n_timesteps is
+  # timesteps: at 120 s (0.26-0.29 M timesteps) it was below pid (score -0.28 on the leaderboard); one seed at 600 s
+  # (2.67 M timesteps) scored 0.297 on `default`, above `adaptive`, and 0.250 on `test`, above every baseline; on
+  # the leaderboard at 4 M timesteps (3 seeds) 0.387 and 0.271 (docs/results.md, the seventh round). n_timesteps is
   # what 14 minutes train here.
   n_envs: 64
   n_timesteps: !!float 4e6
