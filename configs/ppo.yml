@@ -52,8 +52,9 @@ chassis/StickSlip-v0:
   # 120 s) it ran the mass away at once (score -0.94): a runaway saturates the log error and leaves no gradient
   # back. With runaway_error 0.01 an episode ends when the error passes 1 cm, charged every step it cuts off; one
   # seed at 600 s (4.85 M timesteps) then scored 0.307 on `default` and 0.295 on `test`, scored as ever on the env
-  # without the bound; at 5 M timesteps (3 seeds) 0.409 and 0.308, every seed's periodic evaluations still rising
-  # at the end (docs/results.md, the seventh round). 10 M timesteps take 8-10 minutes here.
+  # without the bound; on the leaderboard (3 seeds) at 5 M timesteps 0.409 and 0.308, every seed's periodic
+  # evaluations still rising at the end, at 10 M 0.460 (99 % of lugre_observer) and 0.305, above every baseline on
+  # `test` (docs/results.md, the seventh round). 10 M timesteps take 8-10 minutes here.
   env_kwargs: {runaway_error: 0.01}
   n_envs: 64
   n_timesteps: !!float 1e7
