@@ -17,7 +17,7 @@
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
 # runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint) and StickSlip-v0's PPO (10 M
 # timesteps). The 45 runs and the scoring take about 110–160 minutes there, by the machine's speed on the day (the
-# last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 50).
+# last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
