@@ -525,8 +525,7 @@ def training_env(run: dict[str, Any], resume: bool, stage: int) -> Any:
     try:
         norm = normalize_kwargs(run["hyperparams"].get("normalize", False))
         n_stack = frame_stack(run["hyperparams"])
-        env_kwargs = stage_kwargs(curriculum(run), stage, run["env_kwargs"])
-        venv = make_vec_env(run["env"], run["n_envs"], stage_seed(run, stage), env_kwargs, residual_spec(run))
+        venv = make_vec_env(run["env"], run["n_envs"], *stage_setup(run, stage), residual_spec(run))
     except ConfigError as err:
         raise CliError(str(err)) from None
     if norm is None:
@@ -552,12 +551,16 @@ def stage_seed(run: dict[str, Any], stage: int) -> int:
     return training_seed(run) + STAGE_SEED_STRIDE * stage
 
 
+def stage_setup(run: dict[str, Any], stage: int) -> tuple[int, dict[str, Any]]:
+    """(seed of training env 0, env keywords) of curriculum stage `stage`."""
+    return stage_seed(run, stage), stage_kwargs(curriculum(run), stage, run["env_kwargs"])
+
+
 def stage_env(run: dict[str, Any], stage: int) -> tuple[Any, int]:
     """Curriculum stage `stage`'s native vector env and the seed it was reset on."""
     from agents.sb3 import make_vector_env
 
-    seed = stage_seed(run, stage)
-    env_kwargs = stage_kwargs(curriculum(run), stage, run["env_kwargs"])
+    seed, env_kwargs = stage_setup(run, stage)
     return make_vector_env(run["env"], run["n_envs"], seed, env_kwargs, residual_spec(run)), seed
 
 

@@ -235,7 +235,8 @@ class Episode(BatchState):
 @dataclass
 class StepRecord:
     """What a control period leaves for the reward, the observation and the metrics: the force
-    applied, the reference at the period's end and the (noisy) measured tracking error."""
+    applied, the reference at the period's end, the (noisy) measured tracking error and the rows whose true
+    error has passed `runaway_error` (none without the bound)."""
 
     force: np.ndarray
     t: np.ndarray
@@ -244,6 +245,7 @@ class StepRecord:
     a_ref: np.ndarray
     moving: np.ndarray
     error: np.ndarray
+    ran_away: np.ndarray
 
 
 class StickSlipTask(StagedTask):
@@ -365,27 +367,22 @@ class StickSlipTask(StagedTask):
         """The reference at times `t` and the tracking error of the measured position (rows `index`)."""
         x_ref, v_ref, a_ref, moving = reference(self.moves[index], t)
         position = self.state.position[index]
+        bound = self.config["runaway_error"]
+        ran_away = np.zeros(len(x_ref), dtype=bool) if bound is None else np.abs(x_ref - position) > bound
         if noisy and self.config["position_noise_std"] > 0:
             self.streams, z = rng.normal(self.streams, 1)
             position = position + self.config["position_noise_std"] * z[:, 0]
-        return StepRecord(force, t, x_ref, v_ref, a_ref, moving, x_ref - position)
+        return StepRecord(force, t, x_ref, v_ref, a_ref, moving, x_ref - position, ran_away)
 
     def reward_terms(self, action: np.ndarray, record: StepRecord) -> dict[str, np.ndarray]:
         return {
             "reward_error": -np.abs(ERROR_SCALE.encode(record.error)),
             "reward_effort": -self.config["effort_weight"] * (record.force / self.force_limit) ** 2,
-            "reward_runaway": np.where(self.ran_away(record), -self.runaway_cost * (self.max_steps - self.steps), 0.0),
+            "reward_runaway": np.where(record.ran_away, -self.runaway_cost * (self.max_steps - self.steps), 0.0),
         }
 
-    def ran_away(self, record: StepRecord) -> np.ndarray:
-        """Rows whose true error has passed `runaway_error` (none without the bound)."""
-        bound = self.config["runaway_error"]
-        if bound is None:
-            return np.zeros(self.num_envs, dtype=bool)
-        return np.abs(record.x_ref - self.state.position) > bound
-
     def terminated(self, record: StepRecord) -> np.ndarray:
-        return self.ran_away(record)
+        return record.ran_away
 
     def observe(self, index: Any, record: StepRecord | None) -> None:
         """Reference and sensors → scaled observation rows `index`; the observation returned by
@@ -420,13 +417,13 @@ class StickSlipTask(StagedTask):
         column = np.maximum(dwell, 0)
         current = episode.dwell_max[rows, column]
         episode.dwell_max[rows, column] = np.where(in_dwell, np.maximum(current, true_error), current)
-        ran_away = self.ran_away(record)
-        episode.runaway = np.maximum(episode.runaway, ran_away)
-        # The dwells a runaway does not reach carry the error it ended with: left at 0 they would read as perfect.
-        unreached = used & (np.arange(MAX_MOVES) > dwell[:, None]) & ran_away[:, None]
-        episode.dwell_max[:] = np.where(
-            unreached, np.maximum(episode.dwell_max, true_error[:, None]), episode.dwell_max
-        )
+        if record.ran_away.any():
+            episode.runaway[record.ran_away] = 1.0
+            # The dwells a runaway does not reach carry the error it ended with: left at 0 they would read as perfect.
+            unreached = used & (np.arange(MAX_MOVES) > dwell[:, None]) & record.ran_away[:, None]
+            episode.dwell_max[:] = np.where(
+                unreached, np.maximum(episode.dwell_max, true_error[:, None]), episode.dwell_max
+            )
 
     def step_info(self) -> dict[str, np.ndarray]:
         """Per-step info: the control period."""
