@@ -28,6 +28,8 @@ from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
 LOAD_SCALE = 5000.0
+#: Bound of the observed force over the normal load (above the largest μmax, 2).
+FORCE_BOUND = 2.5
 #: Uniform draws per reset and environment (always the same count, so streams stay aligned).
 RESET_DRAWS = 9
 #: Slip angles at which the slip_angle task's oracle is solved per episode (then interpolated).
@@ -60,8 +62,16 @@ OBSERVATION = ObservationLayout(
             "force_direction", "`direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0", "–", 1.0, 1.0, 2
         ),
         Block("previous_action", "previous (clipped) action; the second entry is 0 in `slip_angle`", "–", 1.0, 1.0, 2),
+        Block(
+            "tire_force",
+            "tire force F_x, F_y in the wheel frame over N (the rig's hub load cell; `force_feature=True`)",
+            "–",
+            1.0,
+            FORCE_BOUND,
+            "F",
+        ),
     ),
-    sizes={"α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",)},
+    sizes={"α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",), "F": ("force_feature",)},
 )
 #: The keyword that sets the action's width (2 in the `direction` task: torque and steering rate; 1 in
 #: `slip_angle`: torque) but no observation block's (the previous action stays 2 wide).
@@ -95,6 +105,7 @@ def default_config() -> dict[str, Any]:
         "simulation_frequency": 500,
         "speed_noise_std": 0.0,
         "slip_angle_noise_std": 0.0,
+        "force_feature": False,
     }
 
 
@@ -162,6 +173,7 @@ VALIDATORS = {
     "simulation_frequency": number(100, 100000, integer=True),
     "speed_noise_std": number(0.0, 2.0),
     "slip_angle_noise_std": number(0.0, 0.1),
+    "force_feature": choice((False, True)),
 }
 #: Episode metrics that are NaN by documentation: the direction error in the slip_angle task.
 MAY_BE_NAN = ("direction_error_deg",)
@@ -280,7 +292,7 @@ class TireWorkloadTask(StagedTask):
         self.tire = TireParams(np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs))
         self.episode = Episode.zeros(num_envs)
         self.oracle = Oracle.zeros(num_envs)
-        scales = {"α_max": self.rig.slip_angle_max, "α̇_max": self.rig.steer_rate_max}
+        scales = {"α_max": self.rig.slip_angle_max, "α̇_max": self.rig.steer_rate_max, "F": 2 * config["force_feature"]}
         self.observation_layout = OBSERVATION.resolve(**scales)
         self.obs = self.observation_layout.zeros(num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.n_actions,), np.float32)
@@ -439,18 +451,19 @@ class TireWorkloadTask(StagedTask):
             direction = np.stack([np.cos(theta), np.sin(theta)], axis=1)
         else:
             direction = np.stack([np.where(drawn.forward[index], 1.0, -1.0), np.zeros(len(speed))], axis=1)
-        self.observation_layout.write(
-            self.obs,
-            index,
-            speed=speed,
-            wheel_speed=wheel,
-            slip=slip_ratio(wheel, speed),
-            slip_angle=alpha,
-            slip_angle_rate=self.episode.slip_angle_rate[index],
-            normal_load=drawn.normal_load[index],
-            force_direction=direction,
-            previous_action=self.episode.previous_action[index],
-        )
+        values = {
+            "speed": speed,
+            "wheel_speed": wheel,
+            "slip": slip_ratio(wheel, speed),
+            "slip_angle": alpha,
+            "slip_angle_rate": self.episode.slip_angle_rate[index],
+            "normal_load": drawn.normal_load[index],
+            "force_direction": direction,
+            "previous_action": self.episode.previous_action[index],
+        }
+        if self.config["force_feature"]:  # the last step's force, zero at reset (rolling freely at α = 0)
+            values["tire_force"] = np.stack([self.episode.fx[index], self.episode.fy[index]], axis=1)
+        self.observation_layout.write(self.obs, index, **values)
 
     # ---------------------------------------------------------------- metrics
     def episode_metrics(self, index: np.ndarray) -> dict[str, np.ndarray]:
@@ -540,10 +553,10 @@ class TireWorkloadEnv(TaskEnv):
 
     ## Observation Space
 
-    `Box(-high, high, (10,), float32)`, clipped to the bounds below; never μmax, λp0 or φ. The blocks
+    `Box(-high, high, (10 + F,), float32)`, clipped to the bounds below; never μmax, λp0 or φ. The blocks
     in vector order (an entry is the physical value divided by its scaling;
-    `env.observation_layout.decode(obs)` gives the values back by name), α_max = `slip_angle_max`
-    and α̇_max = `steer_rate_max`:
+    `env.observation_layout.decode(obs)` gives the values back by name), α_max = `slip_angle_max`,
+    α̇_max = `steer_rate_max`, F = 2 with `force_feature=True`, else 0:
 
     | Observation | Name | Width | Unit | Scaling | Bound |
     |---|---|---|---|---|---|
@@ -555,6 +568,11 @@ class TireWorkloadEnv(TaskEnv):
     | normal load N | `normal_load` | 1 | N | / 5000 | ±5 |
     | `direction`: cos θ, sin θ; `slip_angle`: ±1 (traction / braking), 0 | `force_direction` | 2 | – | 1 | ±1 |
     | previous (clipped) action; the second entry is 0 in `slip_angle` | `previous_action` | 2 | – | 1 | ±1 |
+    | tire force F_x, F_y in the wheel frame over N (the rig's hub load cell; `force_feature=True`) | `tire_force` | F | – | 1 | ±2.5 |
+
+    `tire_force` is the last control step's force (the mean over its substeps, as the reward's), noise-free,
+    zero at reset. It is what `extremum_seeking` climbs on (`info["reward_force"]` is its component along θ
+    over μmax N); without it an agent sees the force only through the wheel's response to its torque.
 
     ## Rewards
 
@@ -619,6 +637,7 @@ class TireWorkloadEnv(TaskEnv):
     | `duration`, `settle_time` | 1.0 s, 0.3 s | episode length; start of the metrics' steady part | [0.01, 60] and ≥ a control period, [0, 60] and a control period before the end |
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz, a whole multiple | integer [10, 1e4], integer [100, 1e5] |
     | `speed_noise_std`, `slip_angle_noise_std` | 0, 0 | Gaussian noise on measured speeds (m/s) and α (rad) | [0, 2], [0, 0.1] |
+    | `force_feature` | `False` | add the measured tire force to the observation (`tire_force`, see Observation Space) | `False`, `True` |
 
     Every range keyword takes a number or a (lo, hi) pair. Invalid or unknown keywords raise
     `ValueError` naming the key, the value and the allowed range; so do the cross-checks in

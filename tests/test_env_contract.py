@@ -36,6 +36,7 @@ CHECKED = {
     "chassis/TireWorkload-v0": [
         {},
         {"task": "slip_angle", "tire_model": "brush", "speed_noise_std": 0.05, "slip_angle_noise_std": 0.002},
+        {"speed_noise_std": 0.05, "force_feature": True},
     ],
     "chassis/StickSlip-v0": [
         {"scenario": "step"},
@@ -80,7 +81,7 @@ EQUIVALENCE = {
         (0.0, 1.0),
     ),
     "chassis/TireWorkload-v0": (
-        dict(duration=0.1, settle_time=0.02, speed_noise_std=0.05, slip_angle_noise_std=0.001),
+        dict(duration=0.1, settle_time=0.02, speed_noise_std=0.05, slip_angle_noise_std=0.001, force_feature=True),
         120,
         (-1.0, 1.0),
     ),

@@ -281,3 +281,32 @@ def test_any_accepted_keywords_run_to_finite_results(data):
     may_be_nan = lambda name: name == "direction_error_deg" and not steered  # noqa: E731
     ends = run_finite(vec, steps, data.draw(st.integers(0, 2**32)), kind, may_be_nan, state)
     assert ends == vec.num_envs or steps <= task.max_steps
+
+
+@pytest.mark.parametrize("task", ["direction", "slip_angle"])
+def test_force_feature_observes_the_force_the_reward_and_extremum_seeking_read(task):
+    """`tire_force` is F/N of the last step: its component along θ over μmax is `reward_force`; the
+    other ten entries are the plain env's, and the baselines score the same with it."""
+    kwargs = dict(scenario="tab9", tire_model="magic_formula", theta_deg=60.0, task=task)
+    plain, with_force = TireWorkloadEnv(**kwargs), TireWorkloadEnv(force_feature=True, **kwargs)
+    assert with_force.observation_space.shape == (12,) and plain.observation_space.shape == (10,)
+    obs, _ = with_force.reset(seed=4)
+    np.testing.assert_array_equal(obs[:10], plain.reset(seed=4)[0])
+    assert np.all(obs[10:] == 0.0)  # rolling freely at α = 0: no force
+    mu = with_force.unwrapped.task.tire.mu_max[0]
+    action = np.array([0.3, 0.5]) if task == "direction" else np.array([0.3])
+    for _ in range(40):
+        obs, reward, _, _, info = with_force.step(action)
+        np.testing.assert_array_equal(obs[:10], plain.step(action)[0])
+        force = with_force.unwrapped.observation_layout.decode(obs[None])["tire_force"][0]
+        if task == "direction":
+            assert (force[0] * np.cos(np.pi / 3) + force[1] * np.sin(np.pi / 3)) / mu == pytest.approx(reward, rel=1e-6)
+        else:
+            assert np.hypot(*force) / mu == pytest.approx(info["reward_force"], rel=1e-6)
+    assert np.hypot(*force) > 0.1
+    for name in ("extremum_seeking", "lambda_method"):
+        metrics = []
+        for extra in ({}, {"force_feature": True}):
+            vec = TireWorkloadVectorEnv(num_envs=2, **kwargs, **extra)
+            metrics.append(rollout(vec, make_baseline(ENV_ID, name, vec), seed=7).metrics["directed_workload"])
+        np.testing.assert_array_equal(metrics[0], metrics[1])
