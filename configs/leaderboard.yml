@@ -10,8 +10,8 @@
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on
-# TireWorkload-v0 (its PPO runs need more than 2 minutes for their 2 M timesteps
-# beside another run: cut at 120 s they scored below the reference) and for StickSlip-v0's residuals; 420 s on
+# TireWorkload-v0 (its PPO, which observes the tire force, trains 5 M timesteps in about 2.5 minutes beside
+# another run) and for StickSlip-v0's residuals; 420 s on
 # Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
@@ -43,7 +43,7 @@ envs:
   chassis/TireWorkload-v0:
     algos: [ppo]
     seeds: [0, 1, 2]
-    timesteps: 2000000
+    timesteps: 5000000
     time_budget: 300
     test_sets: *sets
   chassis/StickSlip-v0:

@@ -30,9 +30,11 @@ chassis/TireWorkload-v0:
   # Dense per-step reward (the force along the wanted direction, at most 1) and a regulation
   # task whose slip dynamics settle in ~20 ms: γ = 0.98 (horizon ≈ 50 steps = 0.1 s at
   # 500 Hz). One config for every tire model: pick it with --env-kwargs tire_model:'brush'.
-  # n_timesteps is the short default budget; docs/results.md records the 15-minute runs.
+  # The agent observes the tire force (force_feature, a hub load cell: what extremum_seeking climbs on).
+  # Without it two seeds at 10 M timesteps scored 0.457 / 0.225 on `default` and -0.709 / -1.097 on `test`;
+  # with it 0.411 / 0.485 and -0.360 / -0.517, the best checkpoints at 3.7 and 4.9 M timesteps (docs/results.md).
   n_envs: 64
-  n_timesteps: !!float 2e6
+  n_timesteps: !!float 5e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   n_steps: 128
@@ -44,6 +46,7 @@ chassis/TireWorkload-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
+  env_kwargs: {force_feature: true}
 
 chassis/StickSlip-v0:
   # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward
