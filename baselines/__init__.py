@@ -96,13 +96,14 @@ def _baseline_class(env_id: str, name: str) -> type:
 
 #: The action mode the baselines act in per env with an `action_mode` keyword, and what it commands: the
 #: longitudinal envs' motor torques (envs.car), PreviewSuspension-v0's valve current, Cornering-v0's wheel torques
-#: and steering, StickSlip-v0's actuator force.
+#: and steering, StickSlip-v0's actuator force, TireWorkload-v0's wheel torque and steering rate.
 NATIVE_ACTION_MODES: dict[str, tuple[str, str]] = {
     "chassis/Traction-v0": ("torque", "motor torques"),
     "chassis/MinimumTime-v0": ("torque", "motor torques"),
     "chassis/PreviewSuspension-v0": ("current", "valve currents"),
     "chassis/Cornering-v0": ("torque", "wheel torques and steering"),
     "chassis/StickSlip-v0": ("force", "the actuator force"),
+    "chassis/TireWorkload-v0": ("torque", "the wheel torque and steering rate"),
 }
 
 

@@ -21,7 +21,14 @@ from typing import Any
 import numpy as np
 
 from envs.core.control.extremum_seeking import DitherSettings, ExtremumSeeking
-from envs.core.control.slip_control import pole_placement_gains, src_loop_response, src_torque
+from envs.core.control.slip_control import (
+    RIG_SRC_NATURAL_FREQUENCY,
+    RIG_STEER_GAIN,
+    pole_placement_gains,
+    slip_angle_rate_command,
+    src_loop_response,
+    src_torque,
+)
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle, optimal_slip_pair
 
 
@@ -44,9 +51,9 @@ class LambdaMethod:
         self,
         env: Any,
         lambda_p0: float | None = None,
-        natural_frequency: float = 60.0,
+        natural_frequency: float = RIG_SRC_NATURAL_FREQUENCY,
         damping: float = 1.0,
-        steer_gain: float = 30.0,
+        steer_gain: float = RIG_STEER_GAIN,
     ):
         rig = env.rig
         self.rig = rig
@@ -86,9 +93,9 @@ class LambdaMethod:
         )
         if not self.steered:
             return (torque / self.rig.torque_max)[:, None]
-        alpha = measured["slip_angle"]
-        rate = np.clip(self.steer_gain * (alpha_target - alpha) / self.rig.steer_rate_max, -1.0, 1.0)
-        return np.stack([torque / self.rig.torque_max, rate], axis=1)
+        rig = self.rig
+        rate = slip_angle_rate_command(measured["slip_angle"], alpha_target, self.steer_gain, rig.steer_rate_max)
+        return np.stack([torque / rig.torque_max, rate / rig.steer_rate_max], axis=1)
 
 
 class FixedSlip(LambdaMethod):
@@ -156,9 +163,9 @@ class ExtremumSeekingPair(LambdaMethod):
         self,
         env: Any,
         lambda_p0: float | None = None,
-        natural_frequency: float = 60.0,
+        natural_frequency: float = RIG_SRC_NATURAL_FREQUENCY,
         damping: float = 1.0,
-        steer_gain: float = 30.0,
+        steer_gain: float = RIG_STEER_GAIN,
         start_time: float = 0.15,
         amplitude: tuple[float, float] = (0.007, 0.007),
         frequency: tuple[float, float] = (15.0, 10.0),

@@ -12,6 +12,13 @@ from envs.batched import TaskEnv, TaskVectorEnv
 from envs.config import check_memory, check_rates, choice, number, number_or_range, resolve_config
 from envs.core import rng
 from envs.core.batch import BatchState, batch_field
+from envs.core.control.slip_control import (
+    RIG_SRC_NATURAL_FREQUENCY,
+    RIG_STEER_GAIN,
+    pole_placement_gains,
+    slip_angle_rate_command,
+    src_torque,
+)
 from envs.core.plants.tire_rig import RigParams, RigRecord, RigState, rig_step, steering_path
 from envs.core.tires.combined_slip import (
     TIRE_MODELS,
@@ -73,9 +80,13 @@ OBSERVATION = ObservationLayout(
     ),
     sizes={"α_max": ("slip_angle_max",), "α̇_max": ("steer_rate_max",), "F": ("force_feature",)},
 )
-#: The keyword that sets the action's width (2 in the `direction` task: torque and steering rate; 1 in
-#: `slip_angle`: torque) but no observation block's (the previous action stays 2 wide).
-ACTION_KEYWORDS = ("task",)
+#: What an action a ∈ [−1, 1] commands (keyword `action_mode`, like highway-env's action types): `"torque"` the wheel
+#: torque / torque_max and the steering rate / steer_rate_max; `"slip_target"` the slip ratio λ* = a₀·slip_target_max
+#: and the slip angle α* = a₁·slip_angle_max, tracked by the env's inner loops (the baselines' SRC and steering loop).
+ACTION_MODES = ("torque", "slip_target")
+#: The keywords that set the action's width (`task`: 2 in `direction`, torque and steering; 1 in `slip_angle`, torque)
+#: or meaning (the action mode's), but no observation block's (the previous action stays 2 wide).
+ACTION_KEYWORDS = ("task", "action_mode", "slip_target_max", "slip_control_natural_frequency")
 
 
 def default_config() -> dict[str, Any]:
@@ -106,6 +117,9 @@ def default_config() -> dict[str, Any]:
         "speed_noise_std": 0.0,
         "slip_angle_noise_std": 0.0,
         "force_feature": False,
+        "action_mode": "torque",
+        "slip_target_max": 0.4,
+        "slip_control_natural_frequency": RIG_SRC_NATURAL_FREQUENCY,
     }
 
 
@@ -174,6 +188,9 @@ VALIDATORS = {
     "speed_noise_std": number(0.0, 2.0),
     "slip_angle_noise_std": number(0.0, 0.1),
     "force_feature": choice((False, True)),
+    "action_mode": choice(ACTION_MODES),
+    "slip_target_max": number(0.01, 0.9),
+    "slip_control_natural_frequency": number(1.0, 150.0),
 }
 #: Episode metrics that are NaN by documentation: the direction error in the slip_angle task.
 MAY_BE_NAN = ("direction_error_deg",)
@@ -240,10 +257,11 @@ class Conditions(BatchState):
 @dataclass
 class Episode(BatchState):
     """Per-episode state besides the rig's, zero at reset: the slip-angle rate, the previous
-    action, the last step's forces (f = F/N) and the steady part's metric sums and peak."""
+    action, the slip-target mode's loop integral, the last step's forces (f = F/N) and the steady part's metric sums and peak."""
 
     slip_angle_rate: np.ndarray = batch_field()
     previous_action: np.ndarray = batch_field((2,))
+    slip_integral: np.ndarray = batch_field()  # the slip-target mode's SRC integral [N m]
     fx: np.ndarray = batch_field()
     fy: np.ndarray = batch_field()
     sum_workload: np.ndarray = batch_field()
@@ -276,6 +294,12 @@ class TireWorkloadTask(StagedTask):
         self.model = config["tire_model"]
         self.steered = config["task"] == "direction"
         self.n_actions = 2 if self.steered else 1
+        self.action_mode = config["action_mode"]
+        self.slip_target_max = config["slip_target_max"]
+        # The baselines' SRC gains: a double pole on the wheel's own inertia, ζ = 1.
+        self.slip_kp, self.slip_ki = pole_placement_gains(
+            np.float64(self.rig.inertia), self.rig.radius, config["slip_control_natural_frequency"], 1.0
+        )
         self.dt = 1.0 / config["policy_frequency"]
         self.n_substeps = config["simulation_frequency"] // config["policy_frequency"]
         keys = ("simulation_frequency", "policy_frequency")
@@ -366,14 +390,15 @@ class TireWorkloadTask(StagedTask):
         """One control period of the rig; records the slip-angle rate, the action and the forces."""
         rig = self.rig
         sub_dt = self.dt / self.n_substeps
+        command = self.actuator_command(action)
         alpha_before = self.state.slip_angle.copy()
         if self.steered:
-            path = steering_path(alpha_before, action[:, 1], rig, sub_dt, self.n_substeps)
+            path = steering_path(alpha_before, command[:, 1], rig, sub_dt, self.n_substeps)
         else:
             t = self.steps[:, None] * self.dt + np.arange(1, self.n_substeps + 1) * sub_dt
             path, _ = self._profile(slice(None), t)
         drawn, episode = self.conditions, self.episode
-        torque = action[:, 0] * rig.torque_max
+        torque = command[:, 0] * rig.torque_max
         record = rig_step(self.model, rig, self.state, self.tire, drawn.speed, drawn.normal_load, torque, path, sub_dt)
         if self.steered:
             episode.slip_angle_rate[:] = (self.state.slip_angle - alpha_before) / self.dt
@@ -382,6 +407,31 @@ class TireWorkloadTask(StagedTask):
         episode.previous_action[:, : action.shape[1]] = action
         episode.fx[:], episode.fy[:] = record.fx, record.fy
         return record
+
+    def actuator_command(self, action: np.ndarray) -> np.ndarray:
+        """The clipped action as (torque / torque_max, steering rate / steer_rate_max) columns. Torque mode: the
+        action itself. Slip-target mode: one step of the baselines' loops (`src_torque` towards λ* = a₀ ·
+        slip_target_max, `slip_angle_rate_command` towards α* = a₁ · slip_angle_max) on the current observation's
+        measured speeds and slip angle (noise and float32 rounding included: what a controller reads)."""
+        if self.action_mode == "torque":
+            return action
+        rig, measured = self.rig, self.observation_layout.decode(self.obs)
+        torque, self.episode.slip_integral[:] = src_torque(
+            measured["speed"],
+            measured["wheel_speed"],
+            action[:, 0] * self.slip_target_max,
+            self.episode.slip_integral,
+            self.slip_kp,
+            self.slip_ki,
+            self.dt,
+            rig.torque_max,
+        )
+        columns = [torque / rig.torque_max]
+        if self.steered:
+            alpha_target = action[:, 1] * rig.slip_angle_max
+            rate = slip_angle_rate_command(measured["slip_angle"], alpha_target, RIG_STEER_GAIN, rig.steer_rate_max)
+            columns.append(rate / rig.steer_rate_max)
+        return np.stack(columns, axis=1)
 
     def reward_terms(self, action: np.ndarray, record: RigRecord) -> dict[str, np.ndarray]:
         """direction: (f·e_θ/μmax, 0); slip_angle: (η, −2·max(0, wrong-way f_x)/μmax)."""
@@ -551,6 +601,14 @@ class TireWorkloadEnv(TaskEnv):
     fraction of `steer_rate_max` (α is held within ±`slip_angle_max`). Values outside
     [−1, 1] are clipped; NaN or inf raise `ValueError`.
 
+    With `action_mode="slip_target"` (like highway-env's action types) the entries command the
+    slip ratio λ* = a₀·`slip_target_max` and the slip angle α* = a₁·`slip_angle_max` instead, and
+    the env's inner loops track them at the control rate: the baselines' SRC (`src_torque`, a double
+    pole at `slip_control_natural_frequency` on the wheel's inertia) and steering loop (rate =
+    30 (α* − α), `slip_angle_rate_command`), on the measured signals as the observation shows them.
+    Commanding the λ-Method's pair reproduces `lambda_method`. The baselines act in torque mode and
+    refuse this one; scoreboards run them on a torque-mode env beside such an agent.
+
     ## Observation Space
 
     `Box(-high, high, (10 + F,), float32)`, clipped to the bounds below; never μmax, λp0 or φ. The blocks
@@ -638,6 +696,9 @@ class TireWorkloadEnv(TaskEnv):
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz, a whole multiple | integer [10, 1e4], integer [100, 1e5] |
     | `speed_noise_std`, `slip_angle_noise_std` | 0, 0 | Gaussian noise on measured speeds (m/s) and α (rad) | [0, 2], [0, 0.1] |
     | `force_feature` | `False` | add the measured tire force to the observation (`tire_force`, see Observation Space) | `False`, `True` |
+    | `action_mode` | `"torque"` | what an action commands: `"torque"` (torque and steering rate) or `"slip_target"` (λ* and α*, tracked by the env's inner loops; see Action Space) | the listed values |
+    | `slip_target_max` | 0.4 | λ* at a₀ = ±1 in `slip_target` mode | [0.01, 0.9] |
+    | `slip_control_natural_frequency` | 60.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the baselines') | [1, 150] |
 
     Every range keyword takes a number or a (lo, hi) pair. Invalid or unknown keywords raise
     `ValueError` naming the key, the value and the allowed range; so do the cross-checks in

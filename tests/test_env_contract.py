@@ -37,6 +37,7 @@ CHECKED = {
         {},
         {"task": "slip_angle", "tire_model": "brush", "speed_noise_std": 0.05, "slip_angle_noise_std": 0.002},
         {"speed_noise_std": 0.05, "force_feature": True},
+        {"action_mode": "slip_target", "slip_target_max": 0.3, "slip_angle_noise_std": 0.002},
     ],
     "chassis/StickSlip-v0": [
         {"scenario": "step"},

@@ -22,6 +22,11 @@ import numpy as np
 from envs.core.tires.curves import wheel_speed_for_slip
 from envs.core.vehicles.presets import VehicleParams
 
+#: The tire rig's loops (TireWorkload-v0's baselines and slip-target action mode): the SRC's double pole
+#: [rad/s], well below the 200 rad/s motor lag and the 500 Hz control rate, and the steering loop's gain [1/s].
+RIG_SRC_NATURAL_FREQUENCY = 60.0
+RIG_STEER_GAIN = 30.0
+
 
 def pole_placement_gains(
     nominal_inertia: np.ndarray, radius: float, natural_frequency: float, damping: float
@@ -96,10 +101,18 @@ def src_torque(
     straight-line car, each wheel's contact speed (N, 4) on the planar car, (N,) on the tire rig); the reference
     V_w* = `wheel_speed_for_slip`(V, λ*) (λ* < 0 brakes: V(1 + λ*)) and the PI `pi_torque` on V_w* − V_w. The
     `src` baseline, the bang-bang baselines, the Cornering-v0 and TireWorkload-v0 baselines and the inner loops of
-    the longitudinal envs' and Cornering-v0's slip-target action modes run this function.
+    the slip-target action modes (the longitudinal envs', Cornering-v0's, TireWorkload-v0's) run this function.
     """
     error = wheel_speed_for_slip(speed, slip_target) - wheel_speed
     return pi_torque(error, integral, kp, ki, dt, torque_max)
+
+
+def slip_angle_rate_command(
+    slip_angle: np.ndarray, slip_angle_target: np.ndarray, gain: float, rate_max: float
+) -> np.ndarray:
+    """The tire rig's proportional steering loop: rate = gain·(α* − α), within ±rate_max [rad/s]. The
+    TireWorkload-v0 baselines and that env's slip-target action mode run this function."""
+    return np.clip(gain * (slip_angle_target - slip_angle), -rate_max, rate_max)
 
 
 def sliding_mode_slip_torque(
