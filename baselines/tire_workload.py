@@ -25,9 +25,8 @@ from envs.core.control.slip_control import (
     RIG_SRC_NATURAL_FREQUENCY,
     RIG_STEER_GAIN,
     pole_placement_gains,
-    slip_angle_rate_command,
     src_loop_response,
-    src_torque,
+    tire_rig_command,
 )
 from envs.core.tires.combined_slip import lambda_method_slip_for_angle, optimal_slip_pair
 
@@ -87,15 +86,19 @@ class LambdaMethod:
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         measured = self.observation.decode(obs)
         slip_target, alpha_target = self.targets(measured, info)
-        speed, wheel = measured["speed"], measured["wheel_speed"]
-        torque, self.integral = src_torque(
-            speed, wheel, slip_target, self.integral, self.kp, self.ki, self.dt, self.rig.torque_max
-        )
-        if not self.steered:
-            return (torque / self.rig.torque_max)[:, None]
         rig = self.rig
-        rate = slip_angle_rate_command(measured["slip_angle"], alpha_target, self.steer_gain, rig.steer_rate_max)
-        return np.stack([torque / rig.torque_max, rate / rig.steer_rate_max], axis=1)
+        command, self.integral = tire_rig_command(
+            measured,
+            slip_target,
+            alpha_target if self.steered else None,
+            self.integral,
+            (self.kp, self.ki),
+            self.steer_gain,
+            self.dt,
+            rig.torque_max,
+            rig.steer_rate_max,
+        )
+        return command
 
 
 class FixedSlip(LambdaMethod):

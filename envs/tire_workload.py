@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
+from envs.car import ACTION_VALIDATORS as CAR_ACTION_VALIDATORS
 from envs.config import check_memory, check_rates, choice, number, number_or_range, resolve_config
 from envs.core import rng
 from envs.core.batch import BatchState, batch_field
@@ -16,8 +17,8 @@ from envs.core.control.slip_control import (
     RIG_SRC_NATURAL_FREQUENCY,
     RIG_STEER_GAIN,
     pole_placement_gains,
-    slip_angle_rate_command,
-    src_torque,
+    rig_loops_stable,
+    tire_rig_command,
 )
 from envs.core.plants.tire_rig import RigParams, RigRecord, RigState, rig_step, steering_path
 from envs.core.tires.combined_slip import (
@@ -35,6 +36,8 @@ from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
 LOAD_SCALE = 5000.0
+#: Bound of the observed wheel speed over SPEED_SCALE.
+WHEEL_SPEED_BOUND = 5.0
 #: Bound of the observed force over the normal load (above the largest μmax, 2).
 FORCE_BOUND = 2.5
 #: Uniform draws per reset and environment (always the same count, so streams stay aligned).
@@ -60,7 +63,7 @@ METRICS = (
 OBSERVATION = ObservationLayout(
     (
         Block("speed", "ground speed V (measured)", "m/s", SPEED_SCALE, 5.0),
-        Block("wheel_speed", "wheel rim speed V_w = rω (measured)", "m/s", SPEED_SCALE, 5.0),
+        Block("wheel_speed", "wheel rim speed V_w = rω (measured)", "m/s", SPEED_SCALE, WHEEL_SPEED_BOUND),
         Block("slip", "slip ratio λ from the measured speeds", "–", 1.0, 1.0),
         Block("slip_angle", "slip angle α (measured)", "rad", "α_max", 1.0),
         Block("slip_angle_rate", "slip-angle rate (last step's, or the corner's)", "rad/s", "α̇_max", 5.0),
@@ -189,8 +192,8 @@ VALIDATORS = {
     "slip_angle_noise_std": number(0.0, 0.1),
     "force_feature": choice((False, True)),
     "action_mode": choice(ACTION_MODES),
-    "slip_target_max": number(0.01, 0.9),
-    "slip_control_natural_frequency": number(1.0, 150.0),
+    "slip_target_max": CAR_ACTION_VALIDATORS["slip_target_max"],
+    "slip_control_natural_frequency": CAR_ACTION_VALIDATORS["slip_control_natural_frequency"],
 }
 #: Episode metrics that are NaN by documentation: the direction error in the slip_angle task.
 MAY_BE_NAN = ("direction_error_deg",)
@@ -222,6 +225,8 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
             f"{name}: slip_angle_peak={config['slip_angle_peak']} is invalid: it must not exceed "
             f"slip_angle_max={config['slip_angle_max']}"
         )
+    if config["action_mode"] == "slip_target":
+        check_slip_target_loops(name, config)
     # The oracle assumes the drive can hold the tire at its limit: T_max ≥ μmax N r.
     needed = config["mu_max"][1] * config["normal_load"][1] * config["wheel_radius"]
     if config["torque_max"] < needed:
@@ -230,6 +235,24 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
             f"mu_max·normal_load·wheel_radius = {needed:.0f} N m"
         )
     return config
+
+
+def check_slip_target_loops(name: str, config: dict[str, Any]) -> None:
+    """The slip-target mode's loops must hold at the control rate, and the wheel speed they aim at must stay within
+    the observation's bound (a clipped reading would leave the SRC blind)."""
+    frequency = config["slip_control_natural_frequency"]
+    if not rig_loops_stable(frequency, RIG_STEER_GAIN, 1.0 / config["policy_frequency"]):
+        raise ValueError(
+            f"{name}: policy_frequency={config['policy_frequency']} is invalid with action_mode='slip_target': the "
+            f"inner loops need at least max(slip_control_natural_frequency={frequency:g}, steering gain "
+            f"{RIG_STEER_GAIN:g}) control steps per second"
+        )
+    fastest = config["speed"][1] / (1.0 - config["slip_target_max"])
+    if fastest > WHEEL_SPEED_BOUND * SPEED_SCALE:
+        raise ValueError(
+            f"{name}: slip_target_max={config['slip_target_max']} is invalid at speed up to {config['speed'][1]:g} "
+            f"m/s: its wheel speed {fastest:.0f} m/s exceeds the observed range ({WHEEL_SPEED_BOUND * SPEED_SCALE:g})"
+        )
 
 
 def rig_from_config(config: dict[str, Any]) -> RigParams:
@@ -256,8 +279,8 @@ class Conditions(BatchState):
 
 @dataclass
 class Episode(BatchState):
-    """Per-episode state besides the rig's, zero at reset: the slip-angle rate, the previous
-    action, the slip-target mode's loop integral, the last step's forces (f = F/N) and the steady part's metric sums and peak."""
+    """Per-episode state besides the rig's, zero at reset: the slip-angle rate, the previous action, the
+    slip-target mode's loop integral, the last step's forces (f = F/N) and the steady part's metric sums and peak."""
 
     slip_angle_rate: np.ndarray = batch_field()
     previous_action: np.ndarray = batch_field((2,))
@@ -297,7 +320,7 @@ class TireWorkloadTask(StagedTask):
         self.action_mode = config["action_mode"]
         self.slip_target_max = config["slip_target_max"]
         # The baselines' SRC gains: a double pole on the wheel's own inertia, ζ = 1.
-        self.slip_kp, self.slip_ki = pole_placement_gains(
+        self.slip_gains = pole_placement_gains(
             np.float64(self.rig.inertia), self.rig.radius, config["slip_control_natural_frequency"], 1.0
         )
         self.dt = 1.0 / config["policy_frequency"]
@@ -410,28 +433,24 @@ class TireWorkloadTask(StagedTask):
 
     def actuator_command(self, action: np.ndarray) -> np.ndarray:
         """The clipped action as (torque / torque_max, steering rate / steer_rate_max) columns. Torque mode: the
-        action itself. Slip-target mode: one step of the baselines' loops (`src_torque` towards λ* = a₀ ·
-        slip_target_max, `slip_angle_rate_command` towards α* = a₁ · slip_angle_max) on the current observation's
-        measured speeds and slip angle (noise and float32 rounding included: what a controller reads)."""
+        action itself. Slip-target mode: one step of the baselines' loops (`tire_rig_command`) towards λ* = a₀ ·
+        slip_target_max and α* = a₁ · slip_angle_max on the current observation's measured speeds and slip angle
+        (noise and float32 rounding included: what a controller reads)."""
         if self.action_mode == "torque":
             return action
-        rig, measured = self.rig, self.observation_layout.decode(self.obs)
-        torque, self.episode.slip_integral[:] = src_torque(
-            measured["speed"],
-            measured["wheel_speed"],
+        rig = self.rig
+        command, self.episode.slip_integral[:] = tire_rig_command(
+            self.observation_layout.decode(self.obs),
             action[:, 0] * self.slip_target_max,
+            action[:, 1] * rig.slip_angle_max if self.steered else None,
             self.episode.slip_integral,
-            self.slip_kp,
-            self.slip_ki,
+            self.slip_gains,
+            RIG_STEER_GAIN,
             self.dt,
             rig.torque_max,
+            rig.steer_rate_max,
         )
-        columns = [torque / rig.torque_max]
-        if self.steered:
-            alpha_target = action[:, 1] * rig.slip_angle_max
-            rate = slip_angle_rate_command(measured["slip_angle"], alpha_target, RIG_STEER_GAIN, rig.steer_rate_max)
-            columns.append(rate / rig.steer_rate_max)
-        return np.stack(columns, axis=1)
+        return command
 
     def reward_terms(self, action: np.ndarray, record: RigRecord) -> dict[str, np.ndarray]:
         """direction: (f·e_θ/μmax, 0); slip_angle: (η, −2·max(0, wrong-way f_x)/μmax)."""
@@ -602,12 +621,15 @@ class TireWorkloadEnv(TaskEnv):
     [−1, 1] are clipped; NaN or inf raise `ValueError`.
 
     With `action_mode="slip_target"` (like highway-env's action types) the entries command the
-    slip ratio λ* = a₀·`slip_target_max` and the slip angle α* = a₁·`slip_angle_max` instead, and
-    the env's inner loops track them at the control rate: the baselines' SRC (`src_torque`, a double
-    pole at `slip_control_natural_frequency` on the wheel's inertia) and steering loop (rate =
-    30 (α* − α), `slip_angle_rate_command`), on the measured signals as the observation shows them.
-    Commanding the λ-Method's pair reproduces `lambda_method`. The baselines act in torque mode and
-    refuse this one; scoreboards run them on a torque-mode env beside such an agent.
+    slip ratio λ* = a₀·`slip_target_max` and the slip angle α* = a₁·`slip_angle_max` instead (in
+    `slip_angle`, a₀ alone: α is the corner's), and the env's inner loops track them at the control
+    rate: the baselines' SRC (`src_torque`, a double pole at `slip_control_natural_frequency` on the
+    wheel's inertia) and steering loop (rate = 30 (α* − α) within ±`steer_rate_max`,
+    `slip_angle_rate_command`), on the measured signals as the observation shows them
+    (`tire_rig_command`). Commanding the λ-Method's pair reproduces `lambda_method`. The loops need
+    `policy_frequency` ≥ max(`slip_control_natural_frequency`, 30) and a wheel speed V/(1 −
+    `slip_target_max`) within the observed 100 m/s; other values are refused. The baselines act in
+    torque mode and refuse this one; scoreboards run them on a torque-mode env beside such an agent.
 
     ## Observation Space
 
@@ -695,10 +717,10 @@ class TireWorkloadEnv(TaskEnv):
     | `duration`, `settle_time` | 1.0 s, 0.3 s | episode length; start of the metrics' steady part | [0.01, 60] and ≥ a control period, [0, 60] and a control period before the end |
     | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz, a whole multiple | integer [10, 1e4], integer [100, 1e5] |
     | `speed_noise_std`, `slip_angle_noise_std` | 0, 0 | Gaussian noise on measured speeds (m/s) and α (rad) | [0, 2], [0, 0.1] |
-    | `force_feature` | `False` | add the measured tire force to the observation (`tire_force`, see Observation Space) | `False`, `True` |
+    | `force_feature` | `False` | add the tire force (noise-free) to the observation (`tire_force`, see Observation Space) | `False`, `True` |
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (torque and steering rate) or `"slip_target"` (λ* and α*, tracked by the env's inner loops; see Action Space) | the listed values |
-    | `slip_target_max` | 0.4 | λ* at a₀ = ±1 in `slip_target` mode | [0.01, 0.9] |
-    | `slip_control_natural_frequency` | 60.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the baselines') | [1, 150] |
+    | `slip_target_max` | 0.4 | λ* at a₀ = ±1 in `slip_target` mode | (0, 0.9) |
+    | `slip_control_natural_frequency` | 60.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the baselines') | [1, 100] |
 
     Every range keyword takes a number or a (lo, hi) pair. Invalid or unknown keywords raise
     `ValueError` naming the key, the value and the allowed range; so do the cross-checks in

@@ -13,6 +13,7 @@ import envs
 from agents.evaluation import rollout
 from agents.scoreboard import ControllerSpec, baseline_spec, run_scoreboard
 from baselines import BASELINES, make_baseline
+from baselines.tire_workload import LambdaMethod
 from envs.tire_workload import TireWorkloadEnv
 
 ENV_ID = "chassis/TireWorkload-v0"
@@ -52,7 +53,7 @@ def _native(config: dict) -> dict:
     return {**config, "action_mode": "torque"}
 
 
-def test_torque_mode_is_the_default_and_unchanged():
+def test_torque_mode_is_the_default_and_ignores_the_slip_keywords():
     kwargs = dict(duration=0.1, settle_time=0.02, **NOISE)
     default = random_action_trace(vector(2, **kwargs), 120, seed=3, amplitude=1.0)
     explicit = random_action_trace(vector(2, **kwargs, action_mode="torque", slip_target_max=0.2), 120, 3, 1.0)
@@ -82,15 +83,44 @@ def test_the_loops_track_the_commanded_pair(slip_target_max):
 
 
 def test_the_slip_loop_restarts_with_each_episode():
-    vec = vector(1, duration=0.05, settle_time=0.01, **SLIP)
-    first = random_action_trace(vec, 30, seed=5, amplitude=1.0)
-    again = random_action_trace(vector(1, duration=0.05, settle_time=0.01, **SLIP), 30, seed=5, amplitude=1.0)
-    for a, b in zip(first, again):
-        np.testing.assert_array_equal(a, b)
-    task = vec.unwrapped.task
-    assert np.any(task.episode.slip_integral != 0.0)
-    task.reset(np.array([0]))
-    assert task.episode.slip_integral[0] == 0.0
+    """A second episode under the same seed and actions repeats the first: the loop's integral starts at 0."""
+    env = TireWorkloadEnv(duration=0.05, settle_time=0.01, **SLIP)
+    actions = np.random.default_rng(2).uniform(-1.0, 1.0, (25, 2))
+    episodes = []
+    for _ in range(2):
+        trace = [env.reset(seed=5)[0]]
+        trace += [env.step(action)[0] for action in actions]
+        episodes.append(np.array(trace))
+        assert np.any(env.unwrapped.task.episode.slip_integral != 0.0)
+    np.testing.assert_array_equal(episodes[0], episodes[1])
+
+
+@pytest.mark.parametrize("natural_frequency", [20.0, 100.0])
+def test_the_inner_loop_runs_at_its_natural_frequency(natural_frequency):
+    """The λ-Method's pair through a slip-target env at ω_n is the baseline built with that ω_n, and not the
+    default one."""
+    kwargs = dict(scenario="tab9", duration=0.3, settle_time=0.05)
+    torque_env = vector(2, **kwargs)
+    slip_env = vector(2, **kwargs, **SLIP, slip_control_natural_frequency=natural_frequency)
+    commanded = rollout(slip_env, LambdaMethodTargets(slip_env), seed=3).metrics["directed_workload"]
+    tuned = rollout(torque_env, LambdaMethod(torque_env, natural_frequency=natural_frequency), seed=3).metrics
+    default = rollout(torque_env, LambdaMethod(torque_env), seed=3).metrics
+    np.testing.assert_allclose(commanded, tuned["directed_workload"], rtol=1e-9)
+    assert np.all(np.abs(commanded - default["directed_workload"]) > 1e-6)
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"policy_frequency": 25, "simulation_frequency": 500}, "policy_frequency=25 is invalid with action_mode"),
+        ({"slip_control_natural_frequency": 100.0, "policy_frequency": 50}, "policy_frequency=50 is invalid"),
+        ({"speed": 60.0, "slip_target_max": 0.5}, "slip_target_max=0.5 is invalid at speed up to 60"),
+    ],
+)
+def test_slip_target_settings_the_loops_cannot_hold_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        gym.make(ENV_ID, **SLIP, **kwargs)
+    gym.make(ENV_ID, **kwargs)  # torque mode has no inner loops
 
 
 @pytest.mark.parametrize(

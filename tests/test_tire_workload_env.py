@@ -304,6 +304,12 @@ def test_force_feature_observes_the_force_the_reward_and_extremum_seeking_read(t
         else:
             assert np.hypot(*force) / mu == pytest.approx(info["reward_force"], rel=1e-6)
     assert np.hypot(*force) > 0.1
+    assert np.all(with_force.reset(seed=5)[0][10:] == 0.0)  # the last episode's force is gone
+    vec = TireWorkloadVectorEnv(num_envs=2, force_feature=True, duration=0.02, settle_time=0.01, **kwargs)
+    vec.reset(seed=1)
+    for _ in range(10):
+        obs, _, _, truncated, _ = vec.step(np.full((2, with_force.action_space.shape[0]), 0.3))
+    assert truncated.all() and np.all(obs[:, 10:] == 0.0)  # same-step autoreset: the new episode's first obs
     for name in ("extremum_seeking", "lambda_method"):
         metrics = []
         for extra in ({}, {"force_feature": True}):

@@ -110,9 +110,40 @@ def src_torque(
 def slip_angle_rate_command(
     slip_angle: np.ndarray, slip_angle_target: np.ndarray, gain: float, rate_max: float
 ) -> np.ndarray:
-    """The tire rig's proportional steering loop: rate = gain·(α* − α), within ±rate_max [rad/s]. The
-    TireWorkload-v0 baselines and that env's slip-target action mode run this function."""
+    """The tire rig's proportional steering loop: rate = gain·(α* − α), within ±rate_max [rad/s]."""
     return np.clip(gain * (slip_angle_target - slip_angle), -rate_max, rate_max)
+
+
+def tire_rig_command(
+    measured: dict[str, np.ndarray],
+    slip_target: np.ndarray,
+    slip_angle_target: np.ndarray | None,
+    integral: np.ndarray,
+    gains: tuple[np.ndarray, np.ndarray],
+    steer_gain: float,
+    dt: float,
+    torque_max: float,
+    steer_rate_max: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One control step of the tire rig's loops towards (λ*, α*) from the measured `speed`, `wheel_speed` and
+    `slip_angle` (a decoded observation): the SRC (`src_torque`, `gains` = (K_p, K_i)) and, unless α* is None
+    (α prescribed), the steering loop (`slip_angle_rate_command` at `steer_gain`). Returns the actuator command (N, 1 or 2), torque /
+    torque_max and steering rate / steer_rate_max, and the new integral. The TireWorkload-v0 baselines and that
+    env's slip-target action mode run this function."""
+    torque, integral = src_torque(
+        measured["speed"], measured["wheel_speed"], slip_target, integral, *gains, dt, torque_max
+    )
+    columns = [torque / torque_max]
+    if slip_angle_target is not None:
+        rate = slip_angle_rate_command(measured["slip_angle"], slip_angle_target, steer_gain, steer_rate_max)
+        columns.append(rate / steer_rate_max)
+    return np.stack(columns, axis=1), integral
+
+
+def rig_loops_stable(natural_frequency: float, steer_gain: float, dt: float) -> bool:
+    """Whether the rig's loops, designed in continuous time, hold at the control period dt: the SRC's double pole
+    within the sampling rate (ω_n·dt ≤ 1) and the steering loop without overshoot (steer_gain·dt ≤ 1)."""
+    return natural_frequency * dt <= 1.0 and steer_gain * dt <= 1.0
 
 
 def sliding_mode_slip_torque(
