@@ -10,14 +10,15 @@
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on
-# TireWorkload-v0 (its PPO, which observes the tire force, trains 5 M timesteps in about 2.5 minutes beside
-# another run) and for StickSlip-v0's residuals; 420 s on
-# Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and PreviewSuspension-v0's PPO and SAC;
+# StickSlip-v0's residuals; 420 s on Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and
+# PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
-# runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint) and StickSlip-v0's PPO (10 M
-# timesteps). The 45 runs and the scoring take about 110–160 minutes there, by the machine's speed on the day (the
-# last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45).
+# runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
+# timesteps) and TireWorkload-v0's (the searched block: 2.5 M timesteps in about 9 minutes beside another run).
+# The 45 runs and the scoring take about 2–3 hours there, by the machine's speed on the day (the last full run's
+# 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45, TireWorkload-v0's
+# searched block about 15 more than its earlier one).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -43,8 +44,8 @@ envs:
   chassis/TireWorkload-v0:
     algos: [ppo]
     seeds: [0, 1, 2]
-    timesteps: 5000000
-    time_budget: 300
+    timesteps: 2500000
+    time_budget: 600
     test_sets: *sets
   chassis/StickSlip-v0:
     algos: ["residual:adaptive", "residual:lugre_observer"]

@@ -27,25 +27,28 @@ chassis/Traction-v0:
   policy_kwargs: "dict(net_arch=[256, 256], log_std_init=0.891)"
 
 chassis/TireWorkload-v0:
-  # Dense per-step reward (the force along the wanted direction, at most 1) and a regulation
-  # task whose slip dynamics settle in ~20 ms: γ = 0.98 (horizon ≈ 50 steps = 0.1 s at
-  # 500 Hz). One config for every tire model: pick it with --env-kwargs tire_model:'brush'.
-  # The agent observes the tire force (force_feature, a hub load cell: what extremum_seeking climbs on).
-  # Without it two seeds at 10 M timesteps scored 0.457 / 0.225 on `default` and -0.709 / -1.097 on `test`;
-  # with it 0.411 / 0.485 and -0.360 / -0.517, the best checkpoints at 3.7 and 4.9 M timesteps (docs/results.md).
+  # Dense per-step reward (the force along the wanted direction, at most 1), a regulation task whose slip
+  # dynamics settle in ~20 ms. One config for every tire model: pick it with --env-kwargs tire_model:'brush'.
+  # The agent observes the tire force (force_feature, a hub load cell: what extremum_seeking climbs on); without
+  # it two seeds at 10 M timesteps of the earlier hand-tuned block scored 0.457 / 0.225 on `default`, -0.709 /
+  # -1.097 on `test`, with it 0.411 / 0.485 and -0.360 / -0.517. The block is the best of a 10-sample search
+  # (`leaderboard.py tune --env chassis/TireWorkload-v0 --trials 10 --timesteps 5000000 --time-budget 240
+  # --eval-episodes 64`: 0.558 on the evaluation seeds 500…, the next 0.553, 0.528, 0.517): seeds 0 and 1 at 600 s
+  # (2.8-2.9 M timesteps; best models at 1.15 and 1.9 M) scored 0.585 / 0.579 on `default` (above
+  # extremum_seeking's 0.570 on 48 and 45 of 64 episodes) and 0.070 / 0.207 on `test` (docs/results.md).
   n_envs: 64
-  n_timesteps: !!float 5e6
+  n_timesteps: !!float 2.5e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   n_steps: 128
-  batch_size: 2048
-  n_epochs: 5
-  gamma: 0.98
-  gae_lambda: 0.95
-  learning_rate: !!float 3e-4
-  clip_range: 0.2
-  ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.95
+  gae_lambda: 0.986
+  learning_rate: !!float 2.29e-4
+  clip_range: 0.1
+  ent_coef: 5.1e-8
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=0.891)"
   env_kwargs: {force_feature: true}
 
 chassis/StickSlip-v0:
