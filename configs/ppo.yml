@@ -30,7 +30,7 @@ chassis/TireWorkload-v0:
   # Dense per-step reward (the force along the wanted direction, at most 1), a regulation task whose slip
   # dynamics settle in ~20 ms. One config for every tire model: pick it with --env-kwargs tire_model:'brush'.
   # The agent observes the tire force (force_feature, a hub load cell: what extremum_seeking climbs on); without
-  # it two seeds at 10 M timesteps of the earlier hand-tuned block scored 0.457 / 0.225 on `default`, -0.709 /
+  # it two seeds at 9-10 M timesteps of the earlier hand-tuned block scored 0.457 / 0.225 on `default`, -0.709 /
   # -1.097 on `test`, with it 0.411 / 0.485 and -0.360 / -0.517. The block is the best of a 10-sample search
   # (`leaderboard.py tune --env chassis/TireWorkload-v0 --trials 10 --timesteps 5000000 --time-budget 240
   # --eval-episodes 64`: 0.558 on the evaluation seeds 500…, the next 0.553, 0.528, 0.517): seeds 0 and 1 at 600 s
