@@ -16,6 +16,7 @@ from envs.core.batch import BatchState, batch_field
 from envs.core.control.slip_control import (
     RIG_SRC_NATURAL_FREQUENCY,
     RIG_STEER_GAIN,
+    SRC_SAMPLED_LIMIT,
     pole_placement_gains,
     rig_loops_stable,
     tire_rig_command,
@@ -241,17 +242,19 @@ def check_slip_target_loops(name: str, config: dict[str, Any]) -> None:
     """The slip-target mode's loops must hold at the control rate, and the wheel speed they aim at must stay within
     the observation's bound (a clipped reading would leave the SRC blind)."""
     frequency = config["slip_control_natural_frequency"]
-    if not rig_loops_stable(frequency, RIG_STEER_GAIN, 1.0 / config["policy_frequency"]):
+    steer_gain = RIG_STEER_GAIN if config["task"] == "direction" else 0.0  # `slip_angle`: α is the corner's
+    if not rig_loops_stable(frequency, steer_gain, 1.0 / config["policy_frequency"]):
+        needed = max(frequency / SRC_SAMPLED_LIMIT, steer_gain)
         raise ValueError(
             f"{name}: policy_frequency={config['policy_frequency']} is invalid with action_mode='slip_target': the "
-            f"inner loops need at least max(slip_control_natural_frequency={frequency:g}, steering gain "
-            f"{RIG_STEER_GAIN:g}) control steps per second"
+            f"inner loops need at least {needed:g} Hz (slip_control_natural_frequency={frequency:g} / "
+            f"{SRC_SAMPLED_LIMIT:g}" + (f", the steering loop's {steer_gain:g})" if steer_gain else ")")
         )
-    fastest = config["speed"][1] / (1.0 - config["slip_target_max"])
-    if fastest > WHEEL_SPEED_BOUND * SPEED_SCALE:
+    fastest, bound = config["speed"][1] / (1.0 - config["slip_target_max"]), WHEEL_SPEED_BOUND * SPEED_SCALE
+    if fastest > bound:
         raise ValueError(
-            f"{name}: slip_target_max={config['slip_target_max']} is invalid at speed up to {config['speed'][1]:g} "
-            f"m/s: its wheel speed {fastest:.0f} m/s exceeds the observed range ({WHEEL_SPEED_BOUND * SPEED_SCALE:g})"
+            f"{name}: slip_target_max={config['slip_target_max']} is invalid with speed={config['speed']}: its wheel "
+            f"speed target V/(1 − λ*) reaches {fastest:.1f} m/s, beyond the observed {bound:g} m/s"
         )
 
 
@@ -626,9 +629,10 @@ class TireWorkloadEnv(TaskEnv):
     rate: the baselines' SRC (`src_torque`, a double pole at `slip_control_natural_frequency` on the
     wheel's inertia) and steering loop (rate = 30 (α* − α) within ±`steer_rate_max`,
     `slip_angle_rate_command`), on the measured signals as the observation shows them
-    (`tire_rig_command`). Commanding the λ-Method's pair reproduces `lambda_method`. The loops need
-    `policy_frequency` ≥ max(`slip_control_natural_frequency`, 30) and a wheel speed V/(1 −
-    `slip_target_max`) within the observed 100 m/s; other values are refused. The baselines act in
+    (`tire_rig_command`). Commanding the λ-Method's pair reproduces `lambda_method`. Designed in
+    continuous time, the loops need `policy_frequency` ≥ `slip_control_natural_frequency` / 0.8 (the
+    sampled SRC is unstable beyond ω_n·dt ≈ 0.83) and, in `direction`, ≥ 30 Hz, and a wheel speed
+    V/(1 − `slip_target_max`) within the observed 100 m/s; other values are refused. The baselines act in
     torque mode and refuse this one; scoreboards run them on a torque-mode env beside such an agent.
 
     ## Observation Space
@@ -715,11 +719,11 @@ class TireWorkloadEnv(TaskEnv):
     | `torque_max`, `motor_time_constant` | 1200 N m, 0.005 s | rig drive [assumed] | [10, 3e4] and ≥ μmax N r at the ranges' tops, [1e-4, 0.5] |
     | `steer_rate_max`, `slip_angle_max` | 1 rad/s, 0.35 rad | steering actuator [assumed] | [0.05, 10], [0.02, 0.6] |
     | `duration`, `settle_time` | 1.0 s, 0.3 s | episode length; start of the metrics' steady part | [0.01, 60] and ≥ a control period, [0, 60] and a control period before the end |
-    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz, a whole multiple | integer [10, 1e4], integer [100, 1e5] |
+    | `policy_frequency`, `simulation_frequency` | 500, 500 | control and physics rates in Hz, a whole multiple | integer [10, 1e4], integer [100, 1e5]; in `slip_target` mode policy_frequency ≥ slip_control_natural_frequency / 0.8 and, in `direction`, ≥ 30 |
     | `speed_noise_std`, `slip_angle_noise_std` | 0, 0 | Gaussian noise on measured speeds (m/s) and α (rad) | [0, 2], [0, 0.1] |
     | `force_feature` | `False` | add the tire force (noise-free) to the observation (`tire_force`, see Observation Space) | `False`, `True` |
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (torque and steering rate) or `"slip_target"` (λ* and α*, tracked by the env's inner loops; see Action Space) | the listed values |
-    | `slip_target_max` | 0.4 | λ* at a₀ = ±1 in `slip_target` mode | (0, 0.9) |
+    | `slip_target_max` | 0.4 | λ* at a₀ = ±1 in `slip_target` mode | (0, 0.9), and speed's top / (1 − slip_target_max) ≤ 100 m/s |
     | `slip_control_natural_frequency` | 60.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the baselines') | [1, 100] |
 
     Every range keyword takes a number or a (lo, hi) pair. Invalid or unknown keywords raise

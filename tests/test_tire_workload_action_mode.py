@@ -112,15 +112,28 @@ def test_the_inner_loop_runs_at_its_natural_frequency(natural_frequency):
 @pytest.mark.parametrize(
     "kwargs,message",
     [
-        ({"policy_frequency": 25, "simulation_frequency": 500}, "policy_frequency=25 is invalid with action_mode"),
-        ({"slip_control_natural_frequency": 100.0, "policy_frequency": 50}, "policy_frequency=50 is invalid"),
-        ({"speed": 60.0, "slip_target_max": 0.5}, "slip_target_max=0.5 is invalid at speed up to 60"),
+        ({"policy_frequency": 50}, "policy_frequency=50 is invalid with action_mode='slip_target': .* 75 Hz"),
+        ({"slip_control_natural_frequency": 20.0, "policy_frequency": 25}, "the steering loop's 30"),
+        ({"speed": 60.0, "slip_target_max": 0.5}, r"slip_target_max=0.5 is invalid with speed=\(60.0, 60.0\)"),
     ],
 )
 def test_slip_target_settings_the_loops_cannot_hold_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
         gym.make(ENV_ID, **SLIP, **kwargs)
     gym.make(ENV_ID, **kwargs)  # torque mode has no inner loops
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"policy_frequency": 75, "simulation_frequency": 750},  # ω_n·dt = 0.8, the limit
+        {"slip_control_natural_frequency": 20.0, "policy_frequency": 25, "task": "slip_angle"},  # no steering loop
+        {"slip_control_natural_frequency": 24.0, "policy_frequency": 30, "simulation_frequency": 300},  # both limits
+        {"speed": 60.0, "slip_target_max": 0.4},  # a wheel-speed target of 100 m/s, the bound
+    ],
+)
+def test_slip_target_settings_at_the_limits_are_accepted(kwargs):
+    gym.make(ENV_ID, **SLIP, **kwargs).reset(seed=0)
 
 
 @pytest.mark.parametrize(

@@ -127,9 +127,9 @@ def tire_rig_command(
 ) -> tuple[np.ndarray, np.ndarray]:
     """One control step of the tire rig's loops towards (λ*, α*) from the measured `speed`, `wheel_speed` and
     `slip_angle` (a decoded observation): the SRC (`src_torque`, `gains` = (K_p, K_i)) and, unless α* is None
-    (α prescribed), the steering loop (`slip_angle_rate_command` at `steer_gain`). Returns the actuator command (N, 1 or 2), torque /
-    torque_max and steering rate / steer_rate_max, and the new integral. The TireWorkload-v0 baselines and that
-    env's slip-target action mode run this function."""
+    (α prescribed), the steering loop (`slip_angle_rate_command` at `steer_gain`). Returns the actuator command
+    (N, 1 or 2), torque / torque_max and steering rate / steer_rate_max, and the new integral. The TireWorkload-v0
+    baselines and that env's slip-target action mode run this function."""
     torque, integral = src_torque(
         measured["speed"], measured["wheel_speed"], slip_target, integral, *gains, dt, torque_max
     )
@@ -140,10 +140,17 @@ def tire_rig_command(
     return np.stack(columns, axis=1), integral
 
 
+#: Largest ω_n·dt of the SRC at which the rig's loops are checked to hold. The PI on the wheel's own inertia, sampled at
+#: dt with a fast drive, has the closed loop z² − (2 − 2a − a²) z + (1 − 2a), a = ω_n·dt, stable only while
+#: a < 2√2 − 2 ≈ 0.83; 0.8 leaves a margin.
+SRC_SAMPLED_LIMIT = 0.8
+
+
 def rig_loops_stable(natural_frequency: float, steer_gain: float, dt: float) -> bool:
-    """Whether the rig's loops, designed in continuous time, hold at the control period dt: the SRC's double pole
-    within the sampling rate (ω_n·dt ≤ 1) and the steering loop without overshoot (steer_gain·dt ≤ 1)."""
-    return natural_frequency * dt <= 1.0 and steer_gain * dt <= 1.0
+    """Whether the rig's loops, designed in continuous time, hold at the control period dt: the SRC while
+    ω_n·dt ≤ SRC_SAMPLED_LIMIT and the steering loop without overshoot while steer_gain·dt ≤ 1 (steer_gain 0: no
+    steering loop)."""
+    return natural_frequency * dt <= SRC_SAMPLED_LIMIT and steer_gain * dt <= 1.0
 
 
 def sliding_mode_slip_torque(
