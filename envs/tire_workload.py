@@ -37,8 +37,8 @@ from envs.task import Block, ObservationLayout, Score, StagedTask, public_data
 #: Observation scales: speeds [m/s] and normal load [N].
 SPEED_SCALE = 20.0
 LOAD_SCALE = 5000.0
-#: Bound of the observed wheel speed over SPEED_SCALE.
-WHEEL_SPEED_BOUND = 5.0
+#: Bound of the observed speeds (ground and wheel) over SPEED_SCALE: 100 m/s.
+SPEED_BOUND = 5.0
 #: Bound of the observed force over the normal load (above the largest μmax, 2).
 FORCE_BOUND = 2.5
 #: Uniform draws per reset and environment (always the same count, so streams stay aligned).
@@ -63,8 +63,8 @@ METRICS = (
 #: slip angle and its rate. An agent is scored on an env built with the values it was trained with.
 OBSERVATION = ObservationLayout(
     (
-        Block("speed", "ground speed V (measured)", "m/s", SPEED_SCALE, 5.0),
-        Block("wheel_speed", "wheel rim speed V_w = rω (measured)", "m/s", SPEED_SCALE, WHEEL_SPEED_BOUND),
+        Block("speed", "ground speed V (measured)", "m/s", SPEED_SCALE, SPEED_BOUND),
+        Block("wheel_speed", "wheel rim speed V_w = rω (measured)", "m/s", SPEED_SCALE, SPEED_BOUND),
         Block("slip", "slip ratio λ from the measured speeds", "–", 1.0, 1.0),
         Block("slip_angle", "slip angle α (measured)", "rad", "α_max", 1.0),
         Block("slip_angle_rate", "slip-angle rate (last step's, or the corner's)", "rad/s", "α̇_max", 5.0),
@@ -250,7 +250,7 @@ def check_slip_target_loops(name: str, config: dict[str, Any]) -> None:
             f"inner loops need at least {needed:g} Hz (slip_control_natural_frequency={frequency:g} / "
             f"{SRC_SAMPLED_LIMIT:g}" + (f", the steering loop's {steer_gain:g})" if steer_gain else ")")
         )
-    fastest, bound = config["speed"][1] / (1.0 - config["slip_target_max"]), WHEEL_SPEED_BOUND * SPEED_SCALE
+    fastest, bound = config["speed"][1] / (1.0 - config["slip_target_max"]), SPEED_BOUND * SPEED_SCALE
     if fastest > bound:
         raise ValueError(
             f"{name}: slip_target_max={config['slip_target_max']} is invalid with speed={config['speed']}: its wheel "
