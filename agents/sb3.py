@@ -238,11 +238,21 @@ def save_agent(model: BaseAlgorithm, venv: VecEnv, folder: Path, prefix: str = "
     save_together(writers)
 
 
+#: An observation entry whose standard deviation over the agent's training (VecNormalize's running statistics,
+#: in the env's scaled units, where every block is of order 1) is below this was constant there: a preview point
+#: beyond every training corner, the speed of a fixed-speed scenario. Its normalised value was about 0 (4e-8) on every
+#: training step, so the policy has no learned response to it; on a test set that moves it, the normalisation would
+#: magnify the change 10⁴-fold and clip it at ±10. Constant entries measure 4e-6 to 5e-5 in the trained agents,
+#: the least varying live ones 9e-3 (docs/leaderboard.md, "Inputs training held constant").
+CONSTANT_INPUT_STD = 1e-3
+
+
 class AgentController:
     """A trained SB3 agent behind the controller protocol of `baselines.base`. It keeps what
     the policy remembers per batch row, as training fed it: the last k observations of a
     frame-stacking agent (k from the model's observation width) and an LSTM's states, both
-    cleared where an episode ends."""
+    cleared where an episode ends. Observation entries its training held constant
+    (`CONSTANT_INPUT_STD`) are fed their training value, 0 after the normalisation."""
 
     privileged = False
 
@@ -252,6 +262,7 @@ class AgentController:
         self.obs_rms = obs_rms
         self.clip_obs = clip_obs
         self.epsilon = epsilon
+        self.constant_inputs = None if obs_rms is None else np.sqrt(obs_rms.var) < CONSTANT_INPUT_STD
         self.recurrent = isinstance(model, RecurrentPPO)
         self.frames: np.ndarray | None = None  # (rows, policy width) stacked observations
         self.lstm_states: Any = None
@@ -288,6 +299,7 @@ class AgentController:
             obs = np.clip(
                 (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon), -self.clip_obs, self.clip_obs
             )
+            obs[:, self.constant_inputs] = 0.0
         policy_obs = self._stack(np.asarray(obs, dtype=np.float64)).astype(np.float32)
         if not self.recurrent:
             action, _ = self.model.predict(policy_obs, deterministic=True)

@@ -313,3 +313,29 @@ def test_leaving_the_path_band_costs_the_off_path_penalty_once():
         expected[first] = -penalty
         np.testing.assert_array_equal(rewards, expected)
         assert first > 0 and sum(np.array(lateral) > 0.2) > 1  # wide for more than the one step charged
+
+
+def test_the_farthest_preview_point_never_sees_a_default_arc_but_sees_a_test_arc():
+    """The car starts at the arc entry and `default`'s arcs are at most 20 m · 30° = 10.5 m long, so the 12 m
+    preview point only ever sees the exit straight there; `test`'s arcs (up to 15.7 m) reach it. An agent trained
+    on `default` never saw that entry move (agents.sb3.CONSTANT_INPUT_STD)."""
+    farthest = {}
+    for scenario in ("default", "test"):
+        env = gym.make_vec(
+            "chassis/Cornering-v0",
+            num_envs=32,
+            vectorization_mode="vector_entry_point",
+            scenario=scenario,
+            action_mode="slip_target_path_following",
+        )
+        column = env.observation_layout.slice("curvature_preview").stop - 1
+        assert env.config["preview_distances"][-1] == 12.0
+        obs, _ = env.reset(seed=0)
+        seen, done = [obs[:, column]], np.zeros(32, dtype=bool)
+        while not done.all():
+            obs, _, terminated, truncated, _ = env.step(np.zeros((32, 4)))
+            seen.append(obs[~done, column])
+            done |= terminated | truncated
+        farthest[scenario] = np.abs(np.concatenate(seen)).max()
+    assert farthest["default"] == 0.0
+    assert farthest["test"] > 0.3  # curvature 1/30–1/20 m⁻¹ over CURVATURE_SCALE 0.1

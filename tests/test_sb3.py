@@ -6,11 +6,13 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.evaluation import rollout
 from agents.sb3 import (
     SPURIOUS_N_STEP_WARNING,
+    AgentController,
     ConfigError,
     load_agent,
     load_hyperparams,
@@ -114,3 +116,52 @@ def test_hyperparameter_files(tmp_path):
 def test_missing_model_file_is_a_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError, match="does not exist"):
         load_agent("x", tmp_path / "nothing.zip")
+
+
+class LinearPolicy:
+    """A stand-in model whose action is a fixed linear map of what it is fed (the normalised observation)."""
+
+    def __init__(self, weights: np.ndarray):
+        self.weights = weights
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(weights),), np.float32)
+        self.fed: np.ndarray | None = None
+
+    def predict(self, obs: np.ndarray, deterministic: bool = True):
+        self.fed = np.array(obs)
+        return obs @ self.weights[:, None], None
+
+
+def trained_statistics() -> RunningMeanStd:
+    """Running statistics as VecNormalize keeps them, over training where the middle entry never moved."""
+    rng = np.random.default_rng(0)
+    stats = RunningMeanStd(shape=(3,))
+    for _ in range(200):
+        batch = np.column_stack([rng.normal(0.5, 0.3, 64), np.full(64, 0.2), rng.normal(0.0, 0.01, 64)])
+        stats.update(batch)
+    return stats
+
+
+def test_an_input_training_held_constant_is_fed_its_training_value():
+    """A test set that moves an entry the training never varied (Cornering-v0's farthest preview point, a
+    fixed-speed scenario's speed) leaves the action as at the training value, where the frozen normalisation
+    alone would feed the policy ±10; entries that varied, the least varying included, normalise as in training."""
+    stats = trained_statistics()
+    agent = AgentController("a", LinearPolicy(np.array([1.0, 1.0, 1.0])), stats, 10.0, 1e-8)
+    assert agent.constant_inputs.tolist() == [False, True, False]
+    training_like = np.array([[0.8, 0.2, 0.005], [0.1, 0.2, -0.02]])
+    moved = training_like.copy()
+    moved[:, 1] = 0.35
+    np.testing.assert_array_equal(agent.act(moved, {}), agent.act(training_like, {}))
+    plain = np.clip((training_like - stats.mean) / np.sqrt(stats.var + 1e-8), -10.0, 10.0)
+    agent.act(training_like, {})
+    assert np.abs(plain[:, 1]).max() < 1e-4  # what training fed: about 0
+    np.testing.assert_array_equal(agent.model.fed[:, 1], 0.0)
+    np.testing.assert_allclose(agent.model.fed[:, [0, 2]], plain[:, [0, 2]], rtol=1e-6)  # 0.01 std: live, not held
+    shifted = training_like + np.array([0.3, 0.0, 0.0])
+    assert not np.allclose(agent.act(shifted, {}), agent.act(training_like, {}))
+
+
+def test_an_agent_without_normalisation_holds_nothing():
+    agent = AgentController("a", LinearPolicy(np.array([1.0, 2.0])), None, 10.0, 1e-8)
+    assert agent.constant_inputs is None
+    np.testing.assert_array_equal(agent.act(np.array([[1.0, 3.0]]), {}), [[7.0]])
