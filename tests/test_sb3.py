@@ -1,6 +1,7 @@
 """SB3 glue: the VecEnv adapter over the native vector env, PPO/SAC training, agent loading."""
 
 import warnings
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -165,3 +166,43 @@ def test_an_agent_without_normalisation_holds_nothing():
     agent = AgentController("a", LinearPolicy(np.array([1.0, 2.0])), None, 10.0, 1e-8)
     assert agent.constant_inputs is None
     np.testing.assert_array_equal(agent.act(np.array([[1.0, 3.0]]), {}), [[7.0]])
+
+
+class ZeroSlipPolicy:
+    """A stand-in Cornering-v0 agent in `slip_target_path_following`: zero slip targets, the env steers."""
+
+    observation_space = gym.spaces.Box(-np.inf, np.inf, (31,), np.float32)
+
+    def predict(self, obs: np.ndarray, deterministic: bool = True):
+        return np.zeros((len(obs), 4)), None
+
+
+def cornering_venv(scenario: str) -> Any:
+    return gym.make_vec(
+        "chassis/Cornering-v0",
+        num_envs=8,
+        vectorization_mode="vector_entry_point",
+        scenario=scenario,
+        action_mode="slip_target_path_following",
+    )
+
+
+def test_input_shift_finds_the_preview_point_a_test_set_moves_beyond_training():
+    """tools.input_shift on an agent whose statistics come from `default` (as VecNormalize keeps them): on
+    `default` nothing reaches the clip; on `test` the 12 m preview point does, in a block held."""
+    from tools.input_shift import input_shift
+
+    venv, stats = cornering_venv("default"), RunningMeanStd(shape=(31,))
+    obs, _ = venv.reset(seed=500)
+    for _ in range(1500):  # every episode's first 3 s, autoresets included
+        stats.update(obs)
+        obs, *_ = venv.step(np.zeros((8, 4)))
+    agent = AgentController("zero", ZeroSlipPolicy(), stats, 10.0, 1e-8)
+    on_default = {s.block: s for s in input_shift(agent, cornering_venv("default"), 1000)}
+    on_test = {s.block: s for s in input_shift(agent, cornering_venv("test"), 2000)}
+    assert on_default["curvature_preview"].held and not on_default["forward_velocity"].held
+    assert max(s.at_clip for s in on_default.values()) == 0.0
+    assert on_test["curvature_preview"].at_clip > 0.05 and on_test["curvature_preview"].largest > 1e3
+    assert on_test["forward_velocity"].at_clip == 0.0
+    with pytest.raises(ValueError, match="without observation normalisation"):
+        input_shift(AgentController("raw", ZeroSlipPolicy(), None, 10.0, 1e-8), venv, 0)
