@@ -243,7 +243,7 @@ def save_agent(model: BaseAlgorithm, venv: VecEnv, folder: Path, prefix: str = "
 #: beyond every training corner, the speed of a fixed-speed scenario. Its normalised value was about 0 (4e-8) on every
 #: training step, so the policy has no learned response to it; on a test set that moves it, the normalisation would
 #: magnify the change 10⁴-fold and clip it at ±10. Constant entries measure 4e-6 to 5e-5 in the trained agents,
-#: the least varying live ones 9e-3 (docs/leaderboard.md, "Inputs training held constant").
+#: the least varying live ones 8.6e-3 (docs/leaderboard.md, "Inputs training held constant").
 CONSTANT_INPUT_STD = 1e-3
 
 
