@@ -349,8 +349,17 @@ class Scoring:
         return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-#: The packages whose code decides a score: a change there (a plant, a baseline's law) rescores.
-SCORED_CODE = ("envs", "baselines")
+#: The packages and modules whose code decides a score: a change there (a plant, a baseline's law, how a trained agent
+#: is loaded and fed its observation) rescores.
+SCORED_CODE = (
+    "envs",
+    "baselines",
+    "agents/sb3.py",
+    "agents/residual.py",
+    "agents/evaluation.py",
+    "agents/scoreboard.py",
+    "evaluate.py",
+)
 
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -358,10 +367,11 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 @functools.cache
 def code_digest(root: Path = REPO_ROOT, packages: tuple[str, ...] = SCORED_CODE) -> str:
-    """A digest of the envs' and baselines' source, so a score from older code is not reused."""
+    """A digest of the scored code's source (`SCORED_CODE`), so a score from older code is not reused."""
     digest = hashlib.sha256()
     for package in packages:
-        for path in sorted((root / package).rglob("*.py")):
+        paths = [root / package] if package.endswith(".py") else sorted((root / package).rglob("*.py"))
+        for path in paths:
             digest.update(str(path.relative_to(root)).encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

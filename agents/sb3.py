@@ -238,13 +238,14 @@ def save_agent(model: BaseAlgorithm, venv: VecEnv, folder: Path, prefix: str = "
     save_together(writers)
 
 
-#: An observation entry whose standard deviation over the agent's training (VecNormalize's running statistics,
-#: in the env's scaled units, where every block is of order 1) is below this was constant there: a preview point
-#: beyond every training corner, the speed of a fixed-speed scenario. Its normalised value was about 0 (4e-8) on every
-#: training step, so the policy has no learned response to it; on a test set that moves it, the normalisation would
-#: magnify the change 10⁴-fold and clip it at ±10. Constant entries measure 4e-6 to 5e-5 in the trained agents,
-#: the least varying live ones 8.6e-3 (docs/leaderboard.md, "Inputs training held constant").
-CONSTANT_INPUT_STD = 1e-3
+#: An observation entry whose squared deviations from its mean, summed over the agent's training (VecNormalize's
+#: running variance times its count), stay below this was constant there: a preview point beyond every training
+#: corner, the speed of a fixed-speed scenario. A constant x leaves only the running statistics' prior, 1e-4·(1 + x²)
+#: (below 3e-3 within the observation bounds), and a normalised value of about 0 on every training step, so the policy
+#: has no learned response to it; on a test set that moves it, the normalisation would magnify the change 10⁴-fold and
+#: clip it at ±10. In the trained agents the constant entries sum to 1.00e-4 to 1.04e-4, the least varying live one
+#: (Cornering-v0's lateral offset, std 8.6e-3) to 3.7 (docs/leaderboard.md, "Inputs training held constant").
+CONSTANT_INPUT_SPREAD = 1e-2
 
 
 class AgentController:
@@ -252,7 +253,7 @@ class AgentController:
     the policy remembers per batch row, as training fed it: the last k observations of a
     frame-stacking agent (k from the model's observation width) and an LSTM's states, both
     cleared where an episode ends. Observation entries its training held constant
-    (`CONSTANT_INPUT_STD`) are fed their training value, 0 after the normalisation."""
+    (`CONSTANT_INPUT_SPREAD`) are fed their training value, 0 after the normalisation."""
 
     privileged = False
 
@@ -262,7 +263,7 @@ class AgentController:
         self.obs_rms = obs_rms
         self.clip_obs = clip_obs
         self.epsilon = epsilon
-        self.constant_inputs = None if obs_rms is None else np.sqrt(obs_rms.var) < CONSTANT_INPUT_STD
+        self.constant_inputs = None if obs_rms is None else obs_rms.var * obs_rms.count < CONSTANT_INPUT_SPREAD
         self.recurrent = isinstance(model, RecurrentPPO)
         self.frames: np.ndarray | None = None  # (rows, policy width) stacked observations
         self.lstm_states: Any = None

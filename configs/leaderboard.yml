@@ -3,7 +3,8 @@
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method_dyc`
 # ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and two experimental
 # agents: on MinimumTime-v0, which has no default agent, the best one (PPO with the slip-ratio action at 100 Hz,
-# the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml), and on
+# the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml) and the same
+# with the hyperparameters of a search over it (configs/experimental/ppo-braking-limit-searched.yml), and on
 # Cornering-v0, whose defaults are residuals, the slip-ratio PPO with the env's path follower steering
 # (configs/experimental/ppo-slip-target.yml); 3 training seeds each, the in-distribution test set (`default`, seeds
 # 1000+) and the held-out one (`test`, seeds 2000+).
@@ -16,9 +17,9 @@
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
 # runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
 # timesteps) and TireWorkload-v0's (the searched block: 2.5 M timesteps in about 10 minutes beside another run).
-# The 45 runs and the scoring take about 2–3 hours there, by the machine's speed on the day (the last full run's
+# The 48 runs and the scoring take about 2.5–3 hours there, by the machine's speed on the day (the last full run's
 # 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45, TireWorkload-v0's
-# searched block about 15 more than its earlier one).
+# searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -36,6 +37,7 @@ envs:
     algos: []
     agents:
       ppo_braking_limit: {algo: ppo, conf_file: configs/experimental/ppo-braking-limit.yml}
+      ppo_braking_limit_searched: {algo: ppo, conf_file: configs/experimental/ppo-braking-limit-searched.yml}
     eval_freq: 400000
     seeds: [0, 1, 2]
     timesteps: 20000000

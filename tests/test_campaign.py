@@ -162,7 +162,7 @@ def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_
     assert "**failed**: " in rows and "lava" in rows and "not run or interrupted" in rows  # seed 1 never ran
 
 
-def test_a_score_from_older_env_or_baseline_code_is_stale(tmp_path, monkeypatch):
+def test_a_score_from_older_env_baseline_or_agent_feeding_code_is_stale(tmp_path, monkeypatch):
     from agents import campaign
     from agents.suite import TestSet
 
@@ -173,6 +173,14 @@ def test_a_score_from_older_env_or_baseline_code_is_stale(tmp_path, monkeypatch)
     law.write_text("GAIN = 2.0\n")
     campaign.code_digest.cache_clear()
     assert campaign.code_digest(tmp_path, ("envs",)) != before
+    feeding = tmp_path / "agents" / "sb3.py"  # how an agent is fed its observation decides its score too
+    feeding.parent.mkdir()
+    feeding.write_text("HELD = 1e-3\n")
+    before = campaign.code_digest(tmp_path, ("envs", "agents/sb3.py"))
+    feeding.write_text("HELD = 1e-2\n")
+    campaign.code_digest.cache_clear()
+    assert campaign.code_digest(tmp_path, ("envs", "agents/sb3.py")) != before
+    assert {"agents/sb3.py", "agents/residual.py", "evaluate.py"} <= set(campaign.SCORED_CODE)
     item = campaign.Scoring("chassis/Traction-v0", TestSet("default", 4, 1000, {}), "src")
     fingerprint = item.fingerprint(tmp_path)
     monkeypatch.setattr(campaign, "code_digest", lambda: "another")

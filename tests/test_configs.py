@@ -21,6 +21,7 @@ FILES = {
         "experimental/ppo.yml",
         "experimental/ppo-shaped.yml",
         "experimental/ppo-braking-limit.yml",
+        "experimental/ppo-braking-limit-searched.yml",
         "experimental/ppo-slip-target.yml",
     ],
     "sac": ["sac.yml", "experimental/sac.yml"],

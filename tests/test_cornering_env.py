@@ -318,7 +318,7 @@ def test_leaving_the_path_band_costs_the_off_path_penalty_once():
 def test_the_farthest_preview_point_never_sees_a_default_arc_but_sees_a_test_arc():
     """The car starts at the arc entry and `default`'s arcs are at most 20 m · 30° = 10.5 m long, so the 12 m
     preview point only ever sees the exit straight there; `test`'s arcs (up to 15.7 m) reach it. An agent trained
-    on `default` never saw that entry move (agents.sb3.CONSTANT_INPUT_STD)."""
+    on `default` never saw that entry move (agents.sb3.CONSTANT_INPUT_SPREAD)."""
     farthest = {}
     for scenario in ("default", "test"):
         env = gym.make_vec(

@@ -206,3 +206,34 @@ def test_input_shift_finds_the_preview_point_a_test_set_moves_beyond_training():
     assert on_test["forward_velocity"].at_clip == 0.0
     with pytest.raises(ValueError, match="without observation normalisation"):
         input_shift(AgentController("raw", ZeroSlipPolicy(), None, 10.0, 1e-8), venv, 0)
+
+
+def test_input_shift_cli_measures_a_frame_stacked_run_and_refuses_bad_input(tmp_path, capsys):
+    """`python -m tools.input_shift` on a run train.py wrote (normalised below a 3-frame stack): a table of every
+    block on the env it was trained on; a missing run, no episodes or an unknown keyword: one line, exit 2."""
+    import yaml
+
+    import train
+    from tools.input_shift import main
+
+    conf = tmp_path / "conf.yml"
+    entry = {"n_envs": 8, "n_steps": 32, "batch_size": 64, "frame_stack": 3, "normalize": True}
+    conf.write_text(yaml.safe_dump({ENV_ID: entry}))
+    budget = ["-n", "512", "--eval-freq", "0", "--score-episodes", "0", "--no-progress"]
+    assert train.main(["-c", str(conf), "-f", str(tmp_path / "logs"), "--env-kwargs", "duration:0.1", *budget]) == 0
+    run = tmp_path / "logs" / "ppo" / "chassis_Traction-v0_1"
+    capsys.readouterr()
+    assert main(["--agent", str(run), "--episodes", "2", "--seed", "7", "--env-kwargs", "duration:0.1"]) == 0
+    out = capsys.readouterr().out
+    assert "2 episodes from seed 7" in out
+    names = [block.name for block in gym.make(ENV_ID).unwrapped.observation_layout.blocks]
+    assert [line.split("`")[1] for line in out.splitlines() if line.startswith("| `")] == names
+    for bad in (["--agent", str(tmp_path / "none")], ["--agent", str(run), "--episodes", "0"]):
+        with pytest.raises(SystemExit) as stop:
+            main(bad)
+        assert stop.value.code == 2
+        assert capsys.readouterr().err.count("\n") == 1
+    with pytest.raises(SystemExit) as stop:
+        main(["--agent", str(run), "--episodes", "2", "--env-kwargs", "no_such_keyword:1"])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and err.count("\n") == 1 and "no_such_keyword" in err

@@ -5,7 +5,7 @@ Rolls the agent on a test set's episodes, as the scoreboard does, and measures e
 normalisation the agent was trained with: z = (o − mean) / std, VecNormalize's frozen statistics, before its ±10
 clip. Per block: the share of steps with |z| > 3 (outside nearly all of training), the share at the clip (|z| ≥ 10),
 the largest |z|, the least training std, and whether the agent is fed the block's training value there instead
-(`agents.sb3.CONSTANT_INPUT_STD`: an entry its training held constant).
+(`agents.sb3.CONSTANT_INPUT_SPREAD`: an entry its training held constant).
 
     python -m tools.input_shift --agent results/standard/runs/chassis_Cornering-v0/ppo_slip_target_path/seed_0/ppo/\
 chassis_Cornering-v0_1 --scenario test
@@ -30,7 +30,7 @@ class BlockShift:
     at_clip: float  # share with |z| ≥ the clip (10)
     largest: float  # largest |z|
     training_std: float  # the block's least training std (scaled units)
-    held: bool  # some entry is fed its training value (CONSTANT_INPUT_STD)
+    held: bool  # some entry is fed its training value (CONSTANT_INPUT_SPREAD)
 
 
 def input_shift(agent: AgentController, venv: Any, seed: int) -> list[BlockShift]:
@@ -98,11 +98,15 @@ def main(argv: list[str] | None = None) -> int:
         if not isinstance(env_id, str):
             raise CliError(f"{args.agent}/config.yml names no env")
         spec = agent_spec(env_id, "agent", args.agent, "cpu", env_kwargs)
-        venv = make_eval_env(env_id, args.episodes, {**env_kwargs, **spec.env_overrides})
-        shifts = input_shift(spec.factory(venv), venv, args.seed)
+        ran_with = {**env_kwargs, **spec.env_overrides}
+        venv = make_eval_env(env_id, args.episodes, ran_with)
+        agent = spec.factory(venv)
+        if not isinstance(agent, AgentController):
+            raise CliError(f"{args.agent} is a residual agent: its policy sees the baseline's action too; not measured")
+        shifts = input_shift(agent, venv, args.seed)
     except (CliError, ValueError, TypeError) as err:
         parser.exit(2, f"{parser.prog}: error: {err}\n")
-    print(f"{env_id}, {env_kwargs or 'default'}, {args.episodes} episodes from seed {args.seed}:\n")
+    print(f"{env_id}, {ran_with or 'default'}, {args.episodes} episodes from seed {args.seed}:\n")
     print(markdown(shifts))
     return 0
 
