@@ -4,8 +4,10 @@
 #       --trials 8 --timesteps 20000000 --time-budget 300 --eval-episodes 32
 # whose samples' final models scored 0.661, 0.597, 0.565, 0.501, 0.456, 0.226, 0.022 and 0.000 on the 32
 # evaluation episodes (seed 500…). Beside the kept block, both at 300 s side by side (seed 0, final models): 0.542
-# (5.7 M decisions; success 0.88) against 0.510 (6.4 M; 0.72). Below the env's reference controller on its own
-# training distribution, like the block it came from, hence experimental; the standard suite trains it beside it:
+# (5.7 M decisions; success 0.88) against 0.510 (6.4 M; 0.72). On the standard leaderboard (3 seeds, 600 s) 0.693 on
+# `default` and 0.336 on `test` against the kept block's 0.703 and 0.401: no better. Below the env's reference
+# controller on its own training distribution, like the block it came from, hence experimental; the standard suite
+# trains it beside it:
 #   python train.py --env chassis/MinimumTime-v0 -c configs/experimental/ppo-braking-limit-searched.yml
 
 chassis/MinimumTime-v0:
