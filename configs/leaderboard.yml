@@ -1,7 +1,7 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
 # action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method_dyc`
-# ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and two experimental
+# ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and three experimental
 # agents: on MinimumTime-v0, which has no default agent, the best one (PPO with the slip-ratio action at 100 Hz,
 # the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml) and the same
 # with the hyperparameters of a search over it (configs/experimental/ppo-braking-limit-searched.yml), and on
@@ -15,7 +15,7 @@
 # PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
-# runs reach 20 M timesteps in about 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
+# runs train 13–17 M of their 20 M timesteps in the 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
 # timesteps) and TireWorkload-v0's (the searched block: 2.5 M timesteps in about 10 minutes beside another run).
 # The 48 runs and the scoring take about 2.5–3 hours there, by the machine's speed on the day (the last full run's
 # 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45, TireWorkload-v0's

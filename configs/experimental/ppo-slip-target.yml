@@ -1,7 +1,8 @@
 # PPO for Cornering-v0's slip-ratio action mode with the env's path follower steering (README, "Action modes"),
 # measured below the env's reference controller on its own training distribution: on the standard leaderboard
 # (3 seeds, 2 M timesteps in about 2 minutes each) 0.946 on `default` against `conventional`'s 0.960 (and
-# `lambda_method_dyc`'s 0.971), 0.893 on `test` (0.932, 0.988); docs/results.md, "Runs of the sixth round". Not a
+# `lambda_method_dyc`'s 0.971), 0.893 on `test` (0.932, 0.988); docs/results.md, "Runs of the sixth round" and of the
+# ninth (0.868 on `test` until agents were fed the inputs their training held constant at its value). Not a
 # default; the standard suite trains it as Cornering-v0's non-residual agent:
 #   python train.py --env chassis/Cornering-v0 -c configs/experimental/ppo-slip-target.yml
 
