@@ -295,11 +295,13 @@ class AgentController:
         self.frames[:, -obs.shape[1] :] = obs
         return self.frames
 
+    def standardised(self, obs: np.ndarray) -> np.ndarray:
+        """VecNormalize's frozen observation transform before its clip: (obs − mean) / std over the training."""
+        return (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon)
+
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        if self.obs_rms is not None:  # VecNormalize's observation transform, frozen
-            obs = np.clip(
-                (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon), -self.clip_obs, self.clip_obs
-            )
+        if self.obs_rms is not None:
+            obs = np.clip(self.standardised(obs), -self.clip_obs, self.clip_obs)
             obs[:, self.constant_inputs] = 0.0
         policy_obs = self._stack(np.asarray(obs, dtype=np.float64)).astype(np.float32)
         if not self.recurrent:

@@ -37,13 +37,12 @@ def input_shift(agent: AgentController, venv: Any, seed: int) -> list[BlockShift
     """Roll `agent` on every episode of `venv` once (from `seed`) and measure each block's normalised inputs."""
     if agent.obs_rms is None:
         raise ValueError(f"agent {agent.name!r} was trained without observation normalisation: nothing to measure")
-    std = np.sqrt(agent.obs_rms.var + agent.epsilon)
     obs, info = venv.reset(seed=seed)
     agent.reset(venv.num_envs)
     finished = np.zeros(venv.num_envs, dtype=bool)
     steps = []
     while not finished.all():
-        steps.append(np.abs(obs[~finished] - agent.obs_rms.mean) / std)
+        steps.append(np.abs(agent.standardised(obs[~finished])))
         obs, _, terminated, truncated, info = venv.step(agent.act(obs, info))
         done = terminated | truncated
         agent.episode_done(done)
@@ -52,7 +51,8 @@ def input_shift(agent: AgentController, venv: Any, seed: int) -> list[BlockShift
     layout = venv.observation_layout
     shifts = []
     for block in layout.blocks:
-        part, columns = z[:, layout.slice(block.name)], layout.slice(block.name)
+        columns = layout.slice(block.name)
+        part = z[:, columns]
         shifts.append(
             BlockShift(
                 block.name,
