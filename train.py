@@ -350,13 +350,14 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
     from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
     from agents.evaluation import rollout
-    from agents.sb3 import AgentController, atomic_write, save_agent
+    from agents.sb3 import AgentController, atomic_write, hidden_columns, hidden_observations, save_agent
     from agents.scoreboard import make_eval_env
 
     run_dir = Path(run["run_dir"])
     try:  # reset on the evaluation seeds now: a keyword that fails only at reset fails before training
         eval_env = make_eval_env(run["env"], eval_episodes, run["env_kwargs"])
         eval_env.reset(seed=EVAL_SEED)
+        hidden = hidden_columns(run["env"], run["env_kwargs"], hidden_observations(run["hyperparams"]))
     except (ValueError, TypeError) as err:
         raise CliError(f"invalid env kwargs for {run['env']}: {err}") from None
     if residual_spec(run) is not None:
@@ -388,6 +389,7 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
                 stats.obs_rms if stats and stats.norm_obs else None,
                 stats.clip_obs if stats else 10.0,
                 stats.epsilon if stats else 1e-8,
+                hidden,
             )
             result = rollout(eval_env, controller, seed=EVAL_SEED)
             mean_return = float(np.mean(result.returns))
@@ -515,17 +517,18 @@ def planned_timesteps(model: Any, target: int) -> tuple[int | None, str]:
 
 
 def training_env(run: dict[str, Any], resume: bool, stage: int) -> Any:
-    """The training VecEnv on curriculum stage `stage` (VecNormalize'd when the run normalises, its
-    statistics on resume; then VecFrameStack'ed when the entry stacks frames)."""
+    """The training VecEnv on curriculum stage `stage` (its `hidden_observations` set to 0, VecNormalize'd when the
+    run normalises, its statistics on resume; then VecFrameStack'ed when the entry stacks frames)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.sb3 import ConfigError, frame_stack, make_vec_env, normalize_kwargs, stacked
+    from agents.sb3 import ConfigError, frame_stack, hidden_observations, make_vec_env, normalize_kwargs, stacked
 
     run_dir = Path(run["run_dir"])
     try:
         norm = normalize_kwargs(run["hyperparams"].get("normalize", False))
         n_stack = frame_stack(run["hyperparams"])
-        venv = make_vec_env(run["env"], run["n_envs"], *stage_setup(run, stage), residual_spec(run))
+        hidden = hidden_observations(run["hyperparams"])
+        venv = make_vec_env(run["env"], run["n_envs"], *stage_setup(run, stage), residual_spec(run), hidden)
     except ConfigError as err:
         raise CliError(str(err)) from None
     if norm is None:

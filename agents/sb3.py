@@ -9,8 +9,10 @@ by env id in the rl-baselines3-zoo format (`n_envs`, `n_timesteps`, `policy`, `n
 project's files have none, so an env without a block is refused (blocks measured below the env's
 reference controller live in configs/experimental/, and the error points there). `frame_stack: k` feeds
 the policy the last k observations (SB3's VecFrameStack after the normalisation; a new episode
-starts from zeros), the other memory besides an LSTM. `curriculum:` lists training stages with their own env
-keywords (agents/curriculum.py).
+starts from zeros), the other memory besides an LSTM. `hidden_observations: [block, ...]` names observation blocks
+the agent is not shown: they reach it as 0, in training and whenever it is scored (inputs the task does not need that
+a held-out set moves out of the training range). `curriculum:` lists training stages with their own env keywords
+(agents/curriculum.py).
 """
 
 from __future__ import annotations
@@ -29,7 +31,13 @@ import yaml
 from sb3_contrib import TQC, CrossQ, RecurrentPPO
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecMonitor, unwrap_vec_normalize
+from stable_baselines3.common.vec_env import (
+    VecEnv,
+    VecEnvWrapper,
+    VecFrameStack,
+    VecMonitor,
+    unwrap_vec_normalize,
+)
 
 import envs  # noqa: F401  (registers the environments)
 from agents.vec_env import SB3VecEnv
@@ -53,7 +61,16 @@ POLICY_MODULES = {
 }
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 #: Keys of a hyperparameter entry that are not algorithm keywords.
-ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "frame_stack", "env_kwargs", "curriculum")
+ZOO_KEYS = (
+    "n_envs",
+    "n_timesteps",
+    "policy",
+    "normalize",
+    "frame_stack",
+    "hidden_observations",
+    "env_kwargs",
+    "curriculum",
+)
 
 
 class ConfigError(ValueError):
@@ -138,6 +155,57 @@ def frame_stack(hyperparams: dict[str, Any]) -> int:
     return value
 
 
+def hidden_observations(hyperparams: dict[str, Any]) -> tuple[str, ...]:
+    """The entry's `hidden_observations` (none: the agent sees every block)."""
+    value = hyperparams.get("hidden_observations", [])
+    if not isinstance(value, list) or not all(isinstance(name, str) for name in value) or len(set(value)) < len(value):
+        raise ConfigError(f"hidden_observations {value!r} must be a list of distinct observation block names")
+    return tuple(value)
+
+
+def hidden_columns(env_id: str, env_kwargs: dict[str, Any], names: tuple[str, ...]) -> np.ndarray:
+    """The observation columns of blocks `names` on `env_id` built with `env_kwargs` (ConfigError for a name
+    that is not one of its blocks)."""
+    if not names:
+        return np.zeros(0, dtype=np.intp)
+    try:
+        env = gym.make(env_id, **env_kwargs)
+    except (ValueError, TypeError) as err:
+        raise ConfigError(f"invalid env kwargs for {env_id}: {err}") from None
+    try:
+        layout = env.unwrapped.observation_layout
+    finally:
+        env.close()
+    blocks = [block.name for block in layout.blocks]
+    unknown = [name for name in names if name not in blocks]
+    if unknown:
+        raise ConfigError(f"hidden_observations {unknown} are not observation blocks of {env_id} (it has {blocks})")
+    return np.concatenate([np.arange(layout.slice(name).start, layout.slice(name).stop) for name in names])
+
+
+class HiddenObservations(VecEnvWrapper):
+    """Observation columns `columns` set to 0 (the terminal observations SB3 bootstraps from included)."""
+
+    def __init__(self, venv: VecEnv, columns: np.ndarray):
+        super().__init__(venv)
+        self.columns = columns
+
+    def _hide(self, obs: np.ndarray) -> np.ndarray:
+        obs = np.array(obs, copy=True)
+        obs[..., self.columns] = 0.0
+        return obs
+
+    def reset(self) -> np.ndarray:
+        return self._hide(self.venv.reset())
+
+    def step_wait(self) -> Any:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for info in infos:
+            if "terminal_observation" in info:
+                info["terminal_observation"] = self._hide(info["terminal_observation"])
+        return self._hide(obs), rewards, dones, infos
+
+
 def stacked(venv: VecEnv, n_stack: int) -> VecEnv:
     """`venv` feeding the last `n_stack` observations (oldest first), or `venv` itself for 1."""
     return venv if n_stack == 1 else VecFrameStack(venv, n_stack)
@@ -167,11 +235,19 @@ def make_vector_env(
         raise ConfigError(f"residual on {residual.baseline!r} with env kwargs {env_kwargs}: {err}") from None
 
 
-def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], residual: Any = None) -> VecEnv:
-    """`make_vector_env` → SB3 adapter → VecMonitor (episode returns for the logger)."""
+def make_vec_env(
+    env_id: str,
+    n_envs: int,
+    seed: int,
+    env_kwargs: dict[str, Any],
+    residual: Any = None,
+    hidden: tuple[str, ...] = (),
+) -> VecEnv:
+    """`make_vector_env` → SB3 adapter → VecMonitor (episode returns for the logger) → the `hidden` observation
+    blocks set to 0."""
     venv = VecMonitor(SB3VecEnv(make_vector_env(env_id, n_envs, seed, env_kwargs, residual)))
     venv.seed(seed)
-    return venv
+    return HiddenObservations(venv, hidden_columns(env_id, env_kwargs, hidden)) if hidden else venv
 
 
 def build_model(
@@ -252,14 +328,24 @@ class AgentController:
     """A trained SB3 agent behind the controller protocol of `baselines.base`. It keeps what
     the policy remembers per batch row, as training fed it: the last k observations of a
     frame-stacking agent (k from the model's observation width) and an LSTM's states, both
-    cleared where an episode ends. Observation entries its training held constant
-    (`CONSTANT_INPUT_SPREAD`) are fed their training value, 0 after the normalisation."""
+    cleared where an episode ends. The columns of its `hidden_observations` reach it as 0, as in
+    training; observation entries its training held constant (`CONSTANT_INPUT_SPREAD`) are fed
+    their training value, 0 after the normalisation."""
 
     privileged = False
 
-    def __init__(self, name: str, model: BaseAlgorithm, obs_rms: Any | None, clip_obs: float, epsilon: float):
+    def __init__(
+        self,
+        name: str,
+        model: BaseAlgorithm,
+        obs_rms: Any | None,
+        clip_obs: float,
+        epsilon: float,
+        hidden: np.ndarray | None = None,
+    ):
         self.name = name
         self.model = model
+        self.hidden = np.zeros(0, dtype=np.intp) if hidden is None else hidden
         self.obs_rms = obs_rms
         self.clip_obs = clip_obs
         self.epsilon = epsilon
@@ -300,6 +386,9 @@ class AgentController:
         return (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        if self.hidden.size:
+            obs = np.array(obs, dtype=np.float64)
+            obs[:, self.hidden] = 0.0
         if self.obs_rms is not None:
             obs = np.clip(self.standardised(obs), -self.clip_obs, self.clip_obs)
             obs[:, self.constant_inputs] = 0.0
@@ -359,8 +448,21 @@ def load_model(algo_class: type[BaseAlgorithm], path: str | os.PathLike, **kwarg
         return algo_class.load(path, **kwargs)
 
 
+def run_hidden_columns(path: str | os.PathLike) -> np.ndarray | None:
+    """The observation columns the run beside a model hid (its config.yml's `hidden_observations`; None for a model
+    without a run folder). ValueError if the run's entry or env keywords do not resolve."""
+    from agents.residual import run_config
+
+    run = run_config(path)
+    hyperparams = run.get("hyperparams")
+    names = hidden_observations(hyperparams if isinstance(hyperparams, dict) else {})
+    if not names:
+        return None
+    return hidden_columns(str(run.get("env")), dict(run.get("env_kwargs") or {}), names)
+
+
 def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> AgentController:
-    """Load an agent (and its observation normalisation) saved by train.py."""
+    """Load an agent (its observation normalisation and the observation blocks its run hid) saved by train.py."""
     model_path, stats_path = resolve_agent_path(path)
     known = algorithm_of(model_path)
     model = None
@@ -384,4 +486,4 @@ def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> Agent
             raise ValueError(f"{stats_path} is not a VecNormalize pickle saved by train.py ({err})") from None
         if norm_obs:
             obs_rms, clip_obs, epsilon = stats.obs_rms, stats.clip_obs, stats.epsilon
-    return AgentController(name, model, obs_rms, clip_obs, epsilon)
+    return AgentController(name, model, obs_rms, clip_obs, epsilon, run_hidden_columns(model_path))

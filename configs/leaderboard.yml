@@ -1,12 +1,13 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
 # action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method_dyc`
-# ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and three experimental
+# ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and four experimental
 # agents: on MinimumTime-v0, which has no default agent, the best one (PPO with the slip-ratio action at 100 Hz,
 # the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml) and the same
 # with the hyperparameters of a search over it (configs/experimental/ppo-braking-limit-searched.yml), and on
 # Cornering-v0, whose defaults are residuals, the slip-ratio PPO with the env's path follower steering
-# (configs/experimental/ppo-slip-target.yml); 3 training seeds each, the in-distribution test set (`default`, seeds
+# (configs/experimental/ppo-slip-target.yml), and on TireWorkload-v0 the slip-ratio PPO that is not shown the speed
+# and the load (the same file); 3 training seeds each, the in-distribution test set (`default`, seeds
 # 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
@@ -16,10 +17,11 @@
 # 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
 # runs train 13–17 M of their 20 M timesteps in the 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
-# timesteps) and TireWorkload-v0's (the searched block: 2.5 M timesteps in about 10 minutes beside another run).
-# The 48 runs and the scoring take about 2.5–3 hours there, by the machine's speed on the day (the last full run's
+# timesteps) and TireWorkload-v0's two (the searched block: 2.5 M timesteps in about 10 minutes beside another run).
+# The 51 runs and the scoring take about 3 hours there, by the machine's speed on the day (the last full run's
 # 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45, TireWorkload-v0's
-# searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20).
+# searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20, TireWorkload-v0's
+# slip-ratio PPO about 20).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
@@ -45,6 +47,8 @@ envs:
     test_sets: *sets
   chassis/TireWorkload-v0:
     algos: [ppo]
+    agents:
+      ppo_slip_target_hidden: {algo: ppo, conf_file: configs/experimental/ppo-slip-target.yml}
     seeds: [0, 1, 2]
     timesteps: 2500000
     time_budget: 600

@@ -237,3 +237,84 @@ def test_input_shift_cli_measures_a_frame_stacked_run_and_refuses_bad_input(tmp_
         main(["--agent", str(run), "--episodes", "2", "--env-kwargs", "no_such_keyword:1"])
     err = capsys.readouterr().err
     assert stop.value.code == 2 and err.count("\n") == 1 and "no_such_keyword" in err
+
+
+def test_hidden_observations_resolve_to_the_named_blocks_columns_or_refuse():
+    from agents.sb3 import hidden_columns, hidden_observations
+
+    layout = gym.make(ENV_ID).unwrapped.observation_layout
+    names = tuple(block.name for block in layout.blocks)
+    first, last = names[0], names[-1]
+    columns = hidden_columns(ENV_ID, {}, (last, first))
+    wanted = [*range(layout.slice(last).start, layout.slice(last).stop), layout.slice(first).start]
+    assert columns.tolist() == wanted
+    assert hidden_columns(ENV_ID, {}, ()).size == 0
+    assert hidden_observations({}) == () and hidden_observations({"hidden_observations": [first]}) == (first,)
+    for bad in ("speed", [first, first], [1]):
+        with pytest.raises(ConfigError, match="hidden_observations"):
+            hidden_observations({"hidden_observations": bad})
+    with pytest.raises(ConfigError, match=f"not observation blocks of {ENV_ID}.*{first}"):
+        hidden_columns(ENV_ID, {}, ("no_such_block",))
+
+
+def test_hidden_observations_reach_the_policy_as_zero_in_training_and_scoring():
+    """The training wrapper zeroes the columns in every observation SB3 sees (the terminal ones it bootstraps
+    from included); the agent controller zeroes the same columns of the raw observation before normalising."""
+    from agents.sb3 import HiddenObservations, hidden_columns
+
+    columns = hidden_columns(ENV_ID, {}, ("speed",))
+    raw = make_vec_env(ENV_ID, 3, 4, {"duration": 0.02})
+    venv = make_vec_env(ENV_ID, 3, 4, {"duration": 0.02}, hidden=("speed",))
+    assert isinstance(venv, HiddenObservations)
+    raw_obs, obs = raw.reset(), venv.reset()
+    assert np.abs(raw_obs[:, columns]).min() > 0  # the speed a sensor reads
+    np.testing.assert_array_equal(obs[:, columns], 0.0)
+    others = np.setdiff1d(np.arange(obs.shape[1]), columns)
+    np.testing.assert_array_equal(obs[:, others], raw_obs[:, others])
+    for _ in range(10):
+        obs, _, dones, infos = venv.step(np.ones((3, 2)))
+    assert dones.all()
+    np.testing.assert_array_equal(obs[:, columns], 0.0)
+    for info in infos:
+        assert np.abs(info["terminal_observation"][others]).max() > 0
+        np.testing.assert_array_equal(info["terminal_observation"][columns], 0.0)
+    agent = AgentController("a", LinearPolicy(np.array([1.0, 2.0, 3.0])), None, 10.0, 1e-8, np.array([1]))
+    np.testing.assert_array_equal(agent.act(np.array([[1.0, 5.0, 1.0]]), {}), [[4.0]])
+
+
+def test_a_run_with_hidden_observations_is_scored_without_them(tmp_path, capsys):
+    """train.py records the entry's hidden blocks; the loaded agent hides them again, and its normalisation saw
+    them constant. An unknown block is refused before training: one line, exit 2."""
+    import yaml
+
+    import evaluate
+    import train
+
+    conf = tmp_path / "conf.yml"
+    entry = {"n_envs": 8, "n_steps": 32, "batch_size": 64, "normalize": True, "hidden_observations": ["speed"]}
+    conf.write_text(yaml.safe_dump({ENV_ID: entry}))
+    budget = ["-n", "512", "--eval-freq", "256", "--eval-episodes", "2", "--score-episodes", "0", "--no-progress"]
+    args = ["-c", str(conf), "-f", str(tmp_path / "logs"), "--env-kwargs", "duration:0.1", *budget]
+    assert train.main(args) == 0
+    run = tmp_path / "logs" / "ppo" / "chassis_Traction-v0_1"
+    for model in (run, run / "best_model.zip"):
+        agent = load_agent("a", model)
+        speed = hidden_columns_of_traction()
+        assert agent.hidden.tolist() == speed.tolist() and agent.constant_inputs[speed].all()
+        assert agent.obs_rms.var[speed] * agent.obs_rms.count < 1e-3
+    out = tmp_path / "scores"
+    evaluate_args = ["--agent", f"a={run}", "--controllers", "none", "--episodes", "2", "--no-plots"]
+    assert evaluate.main(["--env-kwargs", "duration:0.1", "--out", str(out), *evaluate_args]) == 0
+    assert (out / "scoreboard.csv").is_file()
+    entry["hidden_observations"] = ["speed", "no_such_block"]
+    conf.write_text(yaml.safe_dump({ENV_ID: entry}))
+    capsys.readouterr()
+    assert train.main(["-c", str(conf), "-f", str(tmp_path / "other"), *budget]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no_such_block" in err
+    assert not list((tmp_path / "other").rglob("*.zip"))
+
+
+def hidden_columns_of_traction() -> np.ndarray:
+    layout = gym.make(ENV_ID).unwrapped.observation_layout
+    return np.arange(layout.slice("speed").start, layout.slice("speed").stop)

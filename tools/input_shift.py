@@ -5,7 +5,8 @@ Rolls the agent on a test set's episodes, as the scoreboard does, and measures e
 normalisation the agent was trained with: z = (o − mean) / std, VecNormalize's frozen statistics, before its ±10
 clip. Per block: the share of steps with |z| > 3 (outside nearly all of training), the share at the clip (|z| ≥ 10),
 the largest |z|, the least training std, and whether the agent is fed the block's training value there instead
-(`agents.sb3.CONSTANT_INPUT_SPREAD`: an entry its training held constant).
+(`agents.sb3.CONSTANT_INPUT_SPREAD`: an entry its training held constant, a block of its `hidden_observations` among
+them).
 
     python -m tools.input_shift --agent results/standard/runs/chassis_Cornering-v0/ppo_slip_target_path/seed_0/ppo/\
 chassis_Cornering-v0_1 --scenario test

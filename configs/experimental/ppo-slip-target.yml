@@ -5,6 +5,10 @@
 # ninth (0.868 on `test` until agents were fed the inputs their training held constant at its value). Not a
 # default; the standard suite trains it as Cornering-v0's non-residual agent:
 #   python train.py --env chassis/Cornering-v0 -c configs/experimental/ppo-slip-target.yml
+# And PPO for TireWorkload-v0's slip-ratio action mode without the operating point's inputs, measured below
+# extremum_seeking on `default` (docs/results.md, "Runs of the tenth round"); the standard suite trains it beside the
+# env's default PPO:
+#   python train.py --env chassis/TireWorkload-v0 -c configs/experimental/ppo-slip-target.yml
 
 chassis/Cornering-v0:
   # `action_mode: slip_target_path_following`: a slip ratio per wheel, the env's path follower (the baselines'
@@ -31,3 +35,26 @@ chassis/Cornering-v0:
   use_sde: true
   sde_sample_freq: 32
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+
+chassis/TireWorkload-v0:
+  # The searched block of configs/ppo.yml (the tire force observed) with `action_mode: slip_target`: the agent
+  # commands the pair (λ*, α*) that the baselines' SRC and steering loop track, so what it must choose, the pair at
+  # the friction limit along θ, does not depend on the speed or the load. `hidden_observations` keeps those inputs
+  # (and the wheel speed) from it: `test` moves them 4–5 training standard deviations away. One seed each (600 s):
+  # with them hidden 0.567 on `default` and 0.177 on `test`, with them shown 0.577 and -0.032 (docs/results.md,
+  # "Runs of the tenth round").
+  env_kwargs: {force_feature: true, action_mode: slip_target}
+  hidden_observations: [speed, wheel_speed, normal_load]
+  n_envs: 64
+  n_timesteps: !!float 2.5e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 128
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.95
+  gae_lambda: 0.986
+  learning_rate: !!float 2.29e-4
+  clip_range: 0.1
+  ent_coef: 5.1e-8
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=0.891)"
