@@ -143,15 +143,16 @@ def report_command(args: argparse.Namespace) -> int:
 
 def tune_command(args: argparse.Namespace) -> int:
     from agents.cli import check_env_kwargs
-    from agents.sb3 import ConfigError, load_hyperparams
+    from agents.sb3 import ConfigError, check_hidden_observations, load_hyperparams
     from agents.search import search
 
     check_env_kwargs(args.env, {})
-    try:  # every sample trains from this entry: a missing one is refused before Ray starts
+    try:  # every sample trains from this entry: a missing or unusable one is refused before Ray starts
         entry = load_hyperparams(args.algo, args.env, args.conf_file)
+        check_env_kwargs(args.env, entry.get("env_kwargs") or {})
+        check_hidden_observations(args.env, entry)
     except ConfigError as err:
         raise CliError(str(err)) from None
-    check_env_kwargs(args.env, entry.get("env_kwargs") or {})
     if args.trials < 1 or args.timesteps < 1 or args.eval_episodes < 1:
         raise CliError("--trials, --timesteps and --eval-episodes must be >= 1")
     out = Path(args.out) if args.out else Path("results") / "tune" / f"{args.algo}_{args.env.replace('/', '_')}.yml"

@@ -183,6 +183,12 @@ def hidden_columns(env_id: str, env_kwargs: dict[str, Any], names: tuple[str, ..
     return np.concatenate([np.arange(layout.slice(name).start, layout.slice(name).stop) for name in names])
 
 
+def check_hidden_observations(env_id: str, entry: dict[str, Any]) -> None:
+    """ConfigError unless the entry's `hidden_observations` name blocks of `env_id` with the entry's env keywords
+    (for the commands that start many runs from one entry: refused before the first)."""
+    hidden_columns(env_id, entry.get("env_kwargs") or {}, hidden_observations(entry))
+
+
 class HiddenObservations(VecEnvWrapper):
     """Observation columns `columns` set to 0 (the terminal observations SB3 bootstraps from included)."""
 
@@ -451,14 +457,23 @@ def load_model(algo_class: type[BaseAlgorithm], path: str | os.PathLike, **kwarg
 def run_hidden_columns(path: str | os.PathLike) -> np.ndarray | None:
     """The observation columns the run beside a model hid (its config.yml's `hidden_observations`; None for a model
     without a run folder). ValueError if the run's entry or env keywords do not resolve."""
-    from agents.residual import run_config
+    from agents.residual import run_config, run_config_path
 
     run = run_config(path)
-    hyperparams = run.get("hyperparams")
-    names = hidden_observations(hyperparams if isinstance(hyperparams, dict) else {})
-    if not names:
-        return None
-    return hidden_columns(str(run.get("env")), dict(run.get("env_kwargs") or {}), names)
+    where = run_config_path(path)
+    hyperparams = run.get("hyperparams", {})
+    if not isinstance(hyperparams, dict):
+        raise ValueError(f"{where}: hyperparams must be a mapping, got {hyperparams!r}")
+    try:
+        names = hidden_observations(hyperparams)
+        if not names:
+            return None
+        env_id, env_kwargs = run.get("env"), run.get("env_kwargs") or {}
+        if not isinstance(env_id, str) or env_id not in gym.registry or not isinstance(env_kwargs, dict):
+            raise ConfigError(f"env {env_id!r} with env_kwargs {env_kwargs!r} is not a registered env and a mapping")
+        return hidden_columns(env_id, env_kwargs, names)
+    except ConfigError as err:
+        raise ValueError(f"{where}: {err}") from None
 
 
 def load_agent(name: str, path: str | os.PathLike, device: str = "cpu") -> AgentController:

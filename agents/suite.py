@@ -145,12 +145,13 @@ def _check_algo(where: str, env_id: str, algo: Any) -> str:
 
 
 def _check_config(where: str, env_id: str, algo: str, conf_file: str | None) -> None:
-    """The trial's hyperparameter file has an entry for the env (train.py would refuse it mid-campaign)."""
-    from agents.sb3 import ConfigError, load_hyperparams
+    """The trial's hyperparameter file has an entry for the env, whose hidden observations are blocks of the env
+    (train.py would refuse either mid-campaign)."""
+    from agents.sb3 import ConfigError, check_hidden_observations, load_hyperparams
 
     name, baseline = algo_parts(algo)
     try:
-        load_hyperparams(name, env_id, conf_file, residual=baseline is not None)
+        check_hidden_observations(env_id, load_hyperparams(name, env_id, conf_file, residual=baseline is not None))
     except ConfigError as err:
         raise SuiteError(f"{where}: {algo!r}: {err}") from None
 

@@ -6,8 +6,8 @@
 # the prior map's braking-limit speed and the shaped reward, configs/experimental/ppo-braking-limit.yml) and the same
 # with the hyperparameters of a search over it (configs/experimental/ppo-braking-limit-searched.yml), and on
 # Cornering-v0, whose defaults are residuals, the slip-ratio PPO with the env's path follower steering
-# (configs/experimental/ppo-slip-target.yml), and on TireWorkload-v0 the slip-ratio PPO that is not shown the speed
-# and the load (the same file); 3 training seeds each, the in-distribution test set (`default`, seeds
+# (configs/experimental/ppo-slip-target.yml), and on TireWorkload-v0 the slip-ratio PPO that is not shown the speed,
+# wheel speed and load (the same file); 3 training seeds each, the in-distribution test set (`default`, seeds
 # 1000+) and the held-out one (`test`, seeds 2000+).
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:

@@ -143,6 +143,16 @@ def test_tune_refuses_an_env_without_an_entry_before_any_sample(tmp_path, capsys
         leaderboard.main(["tune", "--env", "chassis/Traction-v0", "--trials", "1", "-c", str(tmp_path / "no.yml")]) == 2
     )
     assert "does not exist" in capsys.readouterr().err
+    hiding = tmp_path / "hiding.yml"
+    hiding.write_text(yaml.safe_dump({"chassis/Traction-v0": {"hidden_observations": ["no_such_block"]}}))
+    assert (
+        leaderboard.main(
+            ["tune", "--env", "chassis/Traction-v0", "--trials", "1", "-c", str(hiding), "--out", str(out)]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert "no_such_block" in err and err.count("\n") == 1 and not (tmp_path / "tune").exists()
 
 
 def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_path):

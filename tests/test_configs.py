@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from agents.sb3 import build_model, frame_stack, load_hyperparams, make_vec_env, stacked
+from agents.sb3 import build_model, frame_stack, hidden_observations, load_hyperparams, make_vec_env, stacked
 
 ROOT = Path(__file__).resolve().parents[1]
 #: (algo, file) of every hyperparameter file; leaderboard suites are checked in tests/test_leaderboard.py.
@@ -48,7 +48,10 @@ def test_every_config_file_is_listed():
 @pytest.mark.parametrize(("algo", "name", "env_id"), BLOCKS, ids=[f"{n}-{e.split('/')[-1]}" for _, n, e in BLOCKS])
 def test_a_config_block_builds_its_model(algo, name, env_id):
     hyperparams = load_hyperparams(algo, env_id, ROOT / "configs" / name)
-    venv = stacked(make_vec_env(env_id, 2, 0, hyperparams.get("env_kwargs") or {}), frame_stack(hyperparams))
+    env_kwargs = hyperparams.get("env_kwargs") or {}
+    venv = stacked(
+        make_vec_env(env_id, 2, 0, env_kwargs, hidden=hidden_observations(hyperparams)), frame_stack(hyperparams)
+    )
     off_policy = "buffer_size" in hyperparams  # a small replay buffer: the test builds, it does not train
     model = build_model(algo, venv, {**hyperparams, "buffer_size": 1000} if off_policy else hyperparams, 0, "cpu", None)
     assert model.observation_space.shape == venv.observation_space.shape

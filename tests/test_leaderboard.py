@@ -80,6 +80,15 @@ def test_a_bad_suite_is_one_line_naming_the_problem(data, message):
     assert "\n" not in str(err.value) and str(err.value).startswith("suite.yml")
 
 
+def test_a_suite_agent_hiding_a_block_its_env_lacks_is_refused(tmp_path):
+    conf = tmp_path / "conf.yml"
+    conf.write_text(yaml.safe_dump({"chassis/Traction-v0": {"hidden_observations": ["speed", "no_such_block"]}}))
+    data = _with(["envs", "chassis/Traction-v0", "agents"], {"x": {"algo": "ppo", "conf_file": str(conf)}})
+    with pytest.raises(SuiteError, match=r"'ppo'.*\['no_such_block'\] are not observation blocks") as err:
+        parse_suite(data, "suite.yml")
+    assert "\n" not in str(err.value)
+
+
 def test_the_cli_refuses_a_bad_or_malformed_suite_with_exit_2_before_any_trial(tmp_path, capsys):
     malformed = tmp_path / "bad.yml"
     malformed.write_text("name: x\nenvs: [unclosed\n")

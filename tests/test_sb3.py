@@ -315,6 +315,38 @@ def test_a_run_with_hidden_observations_is_scored_without_them(tmp_path, capsys)
     assert not list((tmp_path / "other").rglob("*.zip"))
 
 
+def test_the_periodic_evaluation_hides_the_blocks_without_normalisation_too(tmp_path):
+    """Without VecNormalize nothing else would hold a hidden block: the best model's recorded evaluation return is
+    what the loaded agent, hiding the same columns, scores on the evaluation episodes; seeing them, it scores
+    otherwise. A config.yml whose env cannot be built is refused naming the file."""
+    import yaml
+
+    import train
+    from agents.scoreboard import make_eval_env
+
+    conf = tmp_path / "conf.yml"
+    entry = {"n_envs": 8, "n_steps": 32, "batch_size": 64, "hidden_observations": ["speed", "wheel_speed"]}
+    conf.write_text(yaml.safe_dump({ENV_ID: entry}))
+    budget = ["-n", "512", "--eval-freq", "256", "--eval-episodes", "4", "--score-episodes", "0", "--no-progress"]
+    assert train.main(["-c", str(conf), "-f", str(tmp_path / "logs"), "--env-kwargs", "duration:0.1", *budget]) == 0
+    run = tmp_path / "logs" / "ppo" / "chassis_Traction-v0_1"
+    recorded = yaml.safe_load((run / "best.yml").read_text())["mean_return"]
+    agent = load_agent("a", run / "best_model.zip")
+    from agents.sb3 import hidden_columns
+
+    assert (
+        agent.obs_rms is None and agent.hidden.tolist() == hidden_columns(ENV_ID, {}, ("speed", "wheel_speed")).tolist()
+    )
+    venv = make_eval_env(ENV_ID, 4, {"duration": 0.1})
+    assert np.mean(rollout(venv, agent, seed=train.EVAL_SEED).returns) == pytest.approx(recorded, rel=1e-9)
+    agent.hidden = np.zeros(0, dtype=np.intp)
+    assert np.mean(rollout(venv, agent, seed=train.EVAL_SEED).returns) != pytest.approx(recorded, rel=1e-6)
+    config = yaml.safe_load((run / "config.yml").read_text())
+    (run / "config.yml").write_text(yaml.safe_dump({**config, "env": "chassis/Nope-v0"}))
+    with pytest.raises(ValueError, match=r"config.yml: env 'chassis/Nope-v0'"):
+        load_agent("a", run)
+
+
 def hidden_columns_of_traction() -> np.ndarray:
     layout = gym.make(ENV_ID).unwrapped.observation_layout
     return np.arange(layout.slice("speed").start, layout.slice("speed").stop)
