@@ -6,8 +6,9 @@
 # default; the standard suite trains it as Cornering-v0's non-residual agent:
 #   python train.py --env chassis/Cornering-v0 -c configs/experimental/ppo-slip-target.yml
 # And PPO for TireWorkload-v0's slip-ratio action mode without the operating point's inputs, measured below
-# extremum_seeking on `default` (docs/results.md, "Runs of the tenth round"); the standard suite trains it beside the
-# env's default PPO:
+# extremum_seeking on `default`: on the standard leaderboard (3 seeds, 600 s) 0.563 against 0.570, and 0.241 on `test`
+# against 0.407, where the default PPO scores 0.042 (docs/results.md, "Runs of the tenth round"); the standard suite
+# trains it beside the env's default PPO:
 #   python train.py --env chassis/TireWorkload-v0 -c configs/experimental/ppo-slip-target.yml
 
 chassis/Cornering-v0:
@@ -40,7 +41,7 @@ chassis/TireWorkload-v0:
   # The searched block of configs/ppo.yml (the tire force observed) with `action_mode: slip_target`: the agent
   # commands the pair (λ*, α*) that the baselines' SRC and steering loop track, so what it must choose, the pair at
   # the friction limit along θ, does not depend on the speed or the load. `hidden_observations` keeps those inputs
-  # (and the wheel speed) from it: `test` moves them 4–5 training standard deviations away. One seed each (600 s):
+  # (and the wheel speed) from it: `test` moves them up to 4–5 training standard deviations away. One seed each:
   # with them hidden 0.567 on `default` and 0.177 on `test`, with them shown 0.577 and -0.032 (docs/results.md,
   # "Runs of the tenth round").
   env_kwargs: {force_feature: true, action_mode: slip_target}
