@@ -41,9 +41,10 @@ chassis/TireWorkload-v0:
   # The searched block of configs/ppo.yml (the tire force observed) with `action_mode: slip_target`: the agent
   # commands the pair (λ*, α*) that the baselines' SRC and steering loop track, so what it must choose, the pair at
   # the friction limit along θ, does not depend on the speed or the load. `hidden_observations` keeps those inputs
-  # (and the wheel speed) from it: `test` moves them up to 4–5 training standard deviations away. One seed each:
-  # with them hidden 0.567 on `default` and 0.177 on `test`, with them shown 0.577 and -0.032 (docs/results.md,
-  # "Runs of the tenth round").
+  # (and the wheel speed) from it: `test` moves them up to 4–5 training standard deviations away. Measured, that
+  # makes no difference: three seeds each, hidden 0.537 on `default` and 0.141 on `test`, shown 0.556 and 0.124
+  # (docs/results.md, "Runs of the tenth round"); the slip-ratio action does (the torque PPO: 0.042 on `test`).
+  # Kept as the leaderboard trained it.
   env_kwargs: {force_feature: true, action_mode: slip_target}
   hidden_observations: [speed, wheel_speed, normal_load]
   n_envs: 64
