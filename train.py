@@ -347,17 +347,16 @@ def record_evaluation(path: Path, timesteps: int, mean_return: float, metrics: d
 def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes: int) -> Any:
     """Periodic deterministic evaluation on fixed seeds; keeps the best model and its statistics."""
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import unwrap_vec_normalize
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize, unwrap_vec_wrapper
 
     from agents.evaluation import rollout
-    from agents.sb3 import AgentController, atomic_write, hidden_columns, hidden_observations, save_agent
+    from agents.sb3 import AgentController, HiddenObservations, atomic_write, save_agent
     from agents.scoreboard import make_eval_env
 
     run_dir = Path(run["run_dir"])
     try:  # reset on the evaluation seeds now: a keyword that fails only at reset fails before training
         eval_env = make_eval_env(run["env"], eval_episodes, run["env_kwargs"])
         eval_env.reset(seed=EVAL_SEED)
-        hidden = hidden_columns(run["env"], run["env_kwargs"], hidden_observations(run["hyperparams"]))
     except (ValueError, TypeError) as err:
         raise CliError(f"invalid env kwargs for {run['env']}: {err}") from None
     if residual_spec(run) is not None:
@@ -366,6 +365,8 @@ def make_callback(run: dict[str, Any], venv: Any, eval_freq: int, eval_episodes:
         eval_env = ResidualVectorEnv(eval_env, run["env"], residual_spec(run))
 
     best_path = run_dir / "best.yml"
+    hiding = unwrap_vec_wrapper(venv, HiddenObservations)  # the columns training hides, hidden here too
+    hidden = None if hiding is None else hiding.columns
 
     class EvalCallback(BaseCallback):
         def __init__(self) -> None:
