@@ -1,5 +1,6 @@
 # The project's standard leaderboard suite: all six envs, the default agent configs (configs/<algo>.yml, the
-# action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, the residual agents'
+# action-mode blocks configs/ppo-slip-target.yml and configs/ppo-damping-force.yml, on PreviewSuspension-v0 also
+# without the LiDAR's scan and the bump flag, configs/ppo-damping-force-feedback.yml, the residual agents'
 # configs/ppo-residual.yml: StickSlip on `adaptive` and on `lugre_observer` ±5 %, Cornering on `lambda_method_dyc`
 # ±10 % and, scored though 0.0005 below `conventional` on `default`, on `lambda_method`) and four experimental
 # agents: on MinimumTime-v0, which has no default agent, the best one (PPO with the slip-ratio action at 100 Hz,
@@ -14,7 +15,7 @@
 # 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on
 # StickSlip-v0's residuals; 420 s on Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and
 # PreviewSuspension-v0's PPO and SAC;
-# 840 s for PreviewSuspension-v0's damping-force PPO, whose periodic evaluations rise until 5–6 M timesteps, and
+# 840 s for PreviewSuspension-v0's two damping-force PPOs, whose periodic evaluations rise until 5–6 M timesteps, and
 # for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0 (its
 # runs train 13–17 M of their 20 M timesteps in the 10 minutes; 14 minutes found no better checkpoint), StickSlip-v0's PPO (10 M
 # timesteps) and TireWorkload-v0's two (the searched block: 2.5 M timesteps in about 10 minutes beside another run;
@@ -69,6 +70,8 @@ envs:
     algos: [ppo, sac]
     agents:
       ppo_damping_force: {algo: ppo, conf_file: configs/ppo-damping-force.yml, timesteps: 7200000, time_budget: 840}
+      ppo_damping_force_feedback:
+        {algo: ppo, conf_file: configs/ppo-damping-force-feedback.yml, timesteps: 7200000, time_budget: 840}
     eval_freq: 400000
     seeds: [0, 1, 2]
     timesteps: 3600000

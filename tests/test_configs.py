@@ -17,6 +17,7 @@ FILES = {
         "ppo.yml",
         "ppo-slip-target.yml",
         "ppo-damping-force.yml",
+        "ppo-damping-force-feedback.yml",
         "ppo-residual.yml",
         "experimental/ppo.yml",
         "experimental/ppo-shaped.yml",
