@@ -3,8 +3,8 @@
 # relative to the passive twin) with the LiDAR's preview scan and the bump detector's flag and time to bump hidden
 # (`hidden_observations`: they reach the agent as 0, in training and wherever it is scored). Trained at `default`'s
 # 8 km/h on roads without bumps, a policy learns what the scan means at that one speed and never sees a bump; on
-# `test` (10–16 km/h, two bumps) that learned response misleads it. Without them (seed 0, 64 episodes): 0.104 on
-# `default` as with them, and 0.115 on `test` against 0.097 with them and `lq_preview`'s 0.102.
+# `test` (10–16 km/h, two bumps) that learned response presumably misleads it. Without them (seed 0, 64 episodes):
+# 0.104 on `default` as with them, and 0.115 on `test` against 0.097 with them and `lq_preview`'s 0.102.
 #   python train.py --env chassis/PreviewSuspension-v0 -c configs/ppo-damping-force-feedback.yml
 # docs/results.md ("Runs of the eleventh round") records the runs.
 
