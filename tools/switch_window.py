@@ -59,14 +59,16 @@ def switch_window(
     taken = sorted(set(env_kwargs) & {*rule, "slip_target_max"})
     if taken:
         raise ValueError(f"{', '.join(taken)}: set by the rule (the slip ratio at ±λp0, the braking-limit feature)")
-    probe = make_eval_env(ENV_ID, 1, env_kwargs)  # the car's λp0, which the env keywords may change
-    lambda_p0 = probe.config["lambda_p0"] or probe.car.lambda_p0
+    probe = make_eval_env(ENV_ID, 1, env_kwargs)  # the tires' λp0 as the env resolves it from the keywords
+    lambda_p0 = probe.task.lambda_p0
+    probe.close()
     venv = make_eval_env(ENV_ID, episodes, {**env_kwargs, **rule, "slip_target_max": lambda_p0})
     rows = []
     for threshold in thresholds:
         result = rollout(venv, ThresholdSwitch(venv, threshold, hold), seed)
         success, ratio = result.metrics["success"], result.metrics["limit_ratio"]
         rows.append((threshold, float(np.mean(success)), float(np.mean(ratio))))
+    venv.close()
     return rows
 
 
