@@ -6,7 +6,10 @@ takes the action as the motor torque per driven axle / T_max; `"slip_target"` ta
 ratio command λ* = a · `slip_target_max` per driven axle, tracked by the env's inner slip ratio
 control loop (SRC, Fuse-thesis Fig. 18, docs/design.md#slip-ratio-control: the `src` baseline's
 `src_torque` with its gains) from the measured speeds the observation shows, whose torque then
-drives the unchanged physics.
+drives the unchanged physics. The loop runs once per control period unless MinimumTime-v0's
+`slip_control_frequency` sets a faster rate: then it runs that often inside each period, reading the speed sensors at each
+of its ticks as the observation would show them, so an agent can decide slower than the slip
+dynamics without the loop slowing with it.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from envs.config import Domain, build_vehicle, choice, is_finite_number, number, with_domain
+from envs.config import Domain, build_vehicle, choice, is_finite_number, number, optional, with_domain
 from envs.core import rng
 from envs.core.control.slip_control import src_gains, src_torque
 from envs.core.tires.curves import slip_ratio
@@ -34,6 +37,11 @@ ACTION_DEFAULTS = {"action_mode": "torque", "slip_target_max": 0.4, "slip_contro
 #: The keywords that set what an action means: an agent is scored on an env built with the values
 #: it was trained with (`envs.observation_keywords` reads the task modules' `ACTION_KEYWORDS`).
 ACTION_KEYWORDS = tuple(ACTION_DEFAULTS)
+#: MinimumTime-v0's rate of the slip-target mode's inner loop in Hz (an env without the keyword runs
+#: the loop at the control rate): None runs it once per action; a multiple of `policy_frequency` that
+#: divides `simulation_frequency` runs it that often inside each control period (decisions at 100 Hz
+#: over a 500 Hz loop, as a drive's own slip controller runs under a slower planner).
+SLIP_RATE_DEFAULTS = {"slip_control_frequency": None}
 
 
 def _slip_target_max(key: str, value: Any) -> float:
@@ -53,6 +61,25 @@ ACTION_VALIDATORS = {
     "slip_target_max": _slip_target_max,
     "slip_control_natural_frequency": number(1.0, 100.0),
 }
+SLIP_RATE_VALIDATORS = {"slip_control_frequency": optional(number(10, 50000, integer=True))}
+
+
+def check_slip_rate(env_name: str, config: dict[str, Any]) -> None:
+    """`slip_control_frequency`, when set, needs the slip-target mode and a rate between the control and
+    physics rates that both divide into whole ticks."""
+    rate = config["slip_control_frequency"]
+    if rate is None:
+        return
+    prefix = f"{env_name}: slip_control_frequency={rate} is invalid"
+    if config["action_mode"] != "slip_target":
+        raise ValueError(
+            f"{prefix}: it sets the rate of the slip_target mode's loop (action_mode={config['action_mode']!r})"
+        )
+    if rate % config["policy_frequency"] or config["simulation_frequency"] % rate:
+        raise ValueError(
+            f"{prefix}: expected a multiple of policy_frequency={config['policy_frequency']} that divides "
+            f"simulation_frequency={config['simulation_frequency']}"
+        )
 
 
 class LongitudinalCar:
@@ -74,6 +101,9 @@ class LongitudinalCar:
         self.state = lon.LongitudinalState.zeros(num_envs)
         self.dt_column = np.full(num_envs, self.dt)
         self.action_mode = config["action_mode"]
+        # Ticks of the slip loop per control period (1: once per action, at the control rate).
+        slip_rate = config.get("slip_control_frequency") or config["policy_frequency"]
+        self.slip_ticks = slip_rate // config["policy_frequency"]
         if self.action_mode == "slip_target":
             # The `src` baseline's loop: gains for the preset's λp0 (the nominal inertia), ζ = 1.
             self.slip_target_max = config["slip_target_max"]
@@ -87,14 +117,43 @@ class LongitudinalCar:
                 2 * self.n_axles,
             )
 
+    def drive(
+        self, action: np.ndarray, integral: np.ndarray, road: Any, streams: np.ndarray
+    ) -> tuple[lon.StepRecord, np.ndarray, np.ndarray]:
+        """Advance the physics one control period under the clipped action: (the period's record, the
+        slip loop's new integral, the advanced noise streams). Torque mode holds the torque; slip-target
+        mode runs the SRC loop (`src_torque`) towards λ* = a · slip_target_max `slip_ticks` times, the
+        first on the measured speeds of the current observation (noise and float32 rounding included:
+        what a controller reads), each later one on the sensors read afresh, as the observation would
+        show them (noise drawn from `streams`, as an observation draws it)."""
+        ticks = self.slip_ticks if self.action_mode == "slip_target" else 1
+        substeps = self.n_substeps // ticks
+        dt = self.dt / self.n_substeps
+        speed_start = self.state.speed
+        for tick in range(ticks):
+            if tick:
+                speed, wheel, _, streams = self.sensors(slice(None), np.zeros(self.num_envs), streams, False)
+                speed, wheel = self._as_observed(speed[:, None], wheel)
+                torque, integral = self._slip_loop(action, speed, wheel, integral)
+            else:
+                torque, integral = self.torque_action(action, integral)
+            record = lon.step(self.arrays, self.state, torque * self.arrays.torque_max, road, dt, substeps)
+        if ticks > 1:  # the record's mean acceleration is over its last tick: take the whole period's
+            record.mean_accel = (self.state.speed - speed_start) * (1.0 / self.dt)
+        return record, integral, streams
+
     def torque_action(self, action: np.ndarray, integral: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(motor torque per driven axle / T_max, the slip loop's new integral) for the clipped
-        action. Torque mode: the action itself. Slip-target mode: one step of the SRC loop
-        (`src_torque`) towards λ* = a · slip_target_max on the measured speed and wheel speeds of
-        the current observation (noise and float32 rounding included: what a controller reads)."""
+        action. Torque mode: the action itself. Slip-target mode: one tick of the SRC loop towards
+        λ* = a · slip_target_max on the measured speed and wheel speeds of the current observation."""
         if self.action_mode == "torque":
             return action, integral
-        speed, wheel = self._measured_speeds()
+        return self._slip_loop(action, *self._measured_speeds(), integral)
+
+    def _slip_loop(
+        self, action: np.ndarray, speed: np.ndarray, wheel: np.ndarray, integral: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """One tick of the SRC loop on measured speeds: (torque / T_max, the new integral)."""
         torque, integral = src_torque(
             speed,
             wheel,
@@ -102,10 +161,21 @@ class LongitudinalCar:
             integral,
             self.slip_kp,
             self.slip_ki,
-            self.dt,
+            self.dt / self.slip_ticks,
             self.slip_torque_max,
         )
         return torque / self.slip_torque_max, integral
+
+    def _as_observed(self, speed: np.ndarray, wheel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Speeds [m/s] as the observation would carry them: scaled, rounded to float32, clipped, decoded."""
+        layout = self.observation_layout
+        blocks = {block.name: block for block in layout.blocks}
+        out = []
+        for name, value in (("speed", speed), ("wheel_speed", wheel)):
+            block = blocks[name]
+            stored = np.clip(np.float32(value / block.scale), -block.bound, block.bound)
+            out.append(np.asarray(stored, dtype=np.float64) * block.scale)
+        return out[0], out[1]
 
     def _measured_speeds(self) -> tuple[np.ndarray, np.ndarray]:
         """(V (N, 1), r·ω (N, A)) [m/s] decoded from the current observation, as

@@ -9,7 +9,14 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.batched import TaskEnv, TaskVectorEnv
-from envs.car import ACTION_DEFAULTS, ACTION_VALIDATORS, LongitudinalCar
+from envs.car import (
+    ACTION_DEFAULTS,
+    ACTION_VALIDATORS,
+    SLIP_RATE_DEFAULTS,
+    SLIP_RATE_VALIDATORS,
+    LongitudinalCar,
+    check_slip_rate,
+)
 from envs.car import ACTION_KEYWORDS as CAR_ACTION_KEYWORDS
 from envs.config import (
     CAR_DOC,
@@ -74,7 +81,7 @@ METRICS = (
 #: What an action means, so an agent is scored with the values it was trained with: the action mode's keywords
 #: and the control rate (how long an action is held, and the period the accelerometer averages over). A policy
 #: deciding at 100 Hz on the slip-ratio action learns the maneuver far better than at 500 Hz (docs/results.md).
-ACTION_KEYWORDS = (*CAR_ACTION_KEYWORDS, "policy_frequency")
+ACTION_KEYWORDS = (*CAR_ACTION_KEYWORDS, *SLIP_RATE_DEFAULTS, "policy_frequency")
 
 #: The observation, A = number of driven axles (set by the car: `vehicle`, `drive`, `vehicle_params`,
 #: which also size the action): an agent is scored on an env built with the values it was trained with.
@@ -139,6 +146,7 @@ def default_config() -> dict[str, Any]:
         "shaping_brake_weight": 1.0,
         "braking_limit_feature": False,
         **ACTION_DEFAULTS,
+        **SLIP_RATE_DEFAULTS,
     }
 
 
@@ -244,6 +252,7 @@ VALIDATORS = {
     "shaping_brake_weight": number(0.0, 1e3),
     "braking_limit_feature": choice((False, True)),
     **ACTION_VALIDATORS,
+    **SLIP_RATE_VALIDATORS,
 }
 
 
@@ -260,6 +269,7 @@ def make_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     """Validated configuration of MinimumTime-v0 (defaults ← scenario ← kwargs)."""
     config = resolve_config("MinimumTime-v0", default_config(), VALIDATORS, SCENARIOS, kwargs)
     check_rates("MinimumTime-v0", config)
+    check_slip_rate("MinimumTime-v0", config)
     if config["stop_speed"] >= config["v_initial"][0]:
         raise ValueError(
             f"MinimumTime-v0: stop_speed={config['stop_speed']} is invalid: "
@@ -567,11 +577,11 @@ class MinimumTimeTask(LongitudinalCar, StagedTask):
     # ---------------------------------------------------------------- step stages
     def advance(self, action: np.ndarray) -> PeriodRecord:
         """Motor commands → physics substeps; where the CG crossed the finish line or stopped."""
-        torque, self.progress.slip_integral = self.torque_action(action, self.progress.slip_integral)
-        command = torque * self.arrays.torque_max
         x_prev, v_prev = self.state.position, self.state.speed
         t_prev = self.steps * self.dt
-        car = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
+        car, self.progress.slip_integral, self.noise_streams = self.drive(
+            action, self.progress.slip_integral, self.road, self.noise_streams
+        )
         x_new, v_new = self.state.position, self.state.speed
         x_final = self.episode.x_final
         crossed = x_new >= x_final
@@ -894,6 +904,7 @@ class MinimumTimeEnv(TaskEnv):
     | `action_mode` | `"torque"` | what an action commands: `"torque"` (motor torque / T_max per driven axle) or `"slip_target"` (slip ratio λ* = a·`slip_target_max` per driven axle, negative brakes, tracked by the env's inner SRC loop on the measured speeds; see Action Space) | the listed values |
     | `slip_target_max` | 0.4 | λ* at a = ±1 in `slip_target` mode (covers the library's peak slips 0.015–0.40 and braking) | (0, 0.9) |
     | `slip_control_natural_frequency` | 15.0 | ω_n of the inner SRC loop's double pole in rad/s (`slip_target` mode; the `src` baseline's) | [1, 100] |
+    | `slip_control_frequency` | `None` | rate of the inner SRC loop in Hz (`slip_target` mode): `None` runs it once per action, a faster rate that often inside each control period, on the speed sensors read at each tick (decide at 100 Hz over a 500 Hz loop) | `None`, or an integer multiple of `policy_frequency` dividing `simulation_frequency` |
 
     Invalid or unknown keywords raise `ValueError` naming the key and the allowed values. So do
     combinations the physics cannot run: a car whose motors cannot beat its driving resistance at

@@ -399,11 +399,11 @@ class TractionTask(LongitudinalCar, StagedTask):
         """Motor commands → physics substeps; the speed window's crossing times."""
         # (N, A) → (N, 2): with one driven axle the column broadcasts; the undriven axle's
         # torque limit is zero.
-        torque, self.episode.slip_integral = self.torque_action(action, self.episode.slip_integral)
-        command = torque * self.arrays.torque_max
         speed_prev = self.state.speed
         t_prev = self.steps * self.dt
-        record = lon.step(self.arrays, self.state, command, self.road, self.dt / self.n_substeps, self.n_substeps)
+        record, self.episode.slip_integral, self.streams = self.drive(
+            action, self.episode.slip_integral, self.road, self.streams
+        )
         if self.config["speed_window"] is not None:
             self.car_window.update(t_prev, speed_prev, self.state.speed, self.dt, *self.window)
         if self.config["action_rate_weight"]:

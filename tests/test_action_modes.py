@@ -181,6 +181,64 @@ def test_the_action_keywords_are_carried_from_training_to_scoring(env_id):
     assert (scoring["action_mode"], scoring["slip_target_max"]) == ("torque", 0.4)
 
 
+@pytest.mark.parametrize("noise", [{}, NOISE])
+def test_a_faster_slip_loop_is_the_fast_env_with_each_action_held(noise):
+    """slip_control_frequency=500 under 100 Hz decisions runs the SRC on sensors read every 2 ms: the 500 Hz env
+    with each action held for five steps, bit for bit (the reads' noise drawn as that env's observations draw it)."""
+    kwargs = dict(scenario="tab7", action_mode="slip_target", **noise)
+    slow = vector(MINIMUM_TIME, 3, policy_frequency=100, slip_control_frequency=500, **kwargs)
+    fast = vector(MINIMUM_TIME, 3, policy_frequency=500, **kwargs)
+    slow.reset(seed=3)
+    fast.reset(seed=3)
+    actions = np.random.default_rng(0).uniform(-0.5, 0.8, size=(40, 3, 2))
+    for action in actions:
+        for _ in range(5):
+            fast.step(action)
+        slow.step(action)
+    slow_state, fast_state = slow.unwrapped.task.state, fast.unwrapped.task.state
+    assert np.array_equal(slow_state.speed, fast_state.speed)
+    assert np.array_equal(slow_state.wheel_speed, fast_state.wheel_speed)
+    assert np.array_equal(slow_state.position, fast_state.position)
+
+
+def test_the_slip_loop_at_the_control_rate_differs_from_the_faster_one():
+    """Without the keyword the 100 Hz env's SRC updates once per decision (what the faster loop changes)."""
+    speeds = []
+    for rate in (None, 500):
+        kwargs = dict(action_mode="slip_target", policy_frequency=100, slip_control_frequency=rate)
+        vec = vector(MINIMUM_TIME, 2, scenario="tab7", **kwargs)
+        vec.reset(seed=3)
+        for _ in range(30):
+            vec.step(np.full((2, 2), 0.4))
+        speeds.append(vec.unwrapped.task.state.wheel_speed.copy())
+    assert not np.allclose(speeds[0], speeds[1], rtol=1e-6, atol=0.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        (dict(slip_control_frequency=500), "sets the rate of the slip_target mode's loop"),
+        (dict(action_mode="slip_target", policy_frequency=100, slip_control_frequency=250), "a multiple of"),
+        (dict(action_mode="slip_target", policy_frequency=100, slip_control_frequency=50), "a multiple of"),
+        (dict(action_mode="slip_target", slip_control_frequency=1000), "dividing|divides"),
+        (dict(action_mode="slip_target", slip_control_frequency=500.5), "expected"),
+        (dict(action_mode="slip_target", slip_control_frequency="500"), "expected"),
+    ],
+)
+def test_invalid_slip_loop_rates_are_refused_naming_them(kwargs, message):
+    with pytest.raises(ValueError, match=f"slip_control_frequency=.* is invalid: .*({message})"):
+        gym.make(MINIMUM_TIME, **kwargs)
+
+
+def test_the_slip_loop_rate_is_carried_from_training_to_scoring():
+    trained = {"action_mode": "slip_target", "policy_frequency": 100, "slip_control_frequency": 500}
+    assert envs.observation_overrides(MINIMUM_TIME, trained)["slip_control_frequency"] == 500
+    assert envs.observation_overrides(MINIMUM_TIME, {"scenario": "test"})["slip_control_frequency"] is None
+    assert "slip_control_frequency" not in envs.observation_keywords(TRACTION)
+    with pytest.raises(ValueError, match="slip_control_frequency"):
+        gym.make(TRACTION, slip_control_frequency=500)
+
+
 def test_a_minimum_time_agent_is_scored_at_the_control_rate_it_was_trained_at():
     """MinimumTime-v0's policy_frequency sets how long an action is held: an agent trained at 100 Hz is scored at
     100 Hz (Traction-v0's scenarios set their own rates, e.g. tab15's 1 kHz, so there the test set's rate holds)."""
