@@ -31,6 +31,7 @@ import yaml
 from sb3_contrib import TQC, CrossQ, RecurrentPPO
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import (
     VecEnv,
     VecEnvWrapper,
@@ -71,6 +72,10 @@ ZOO_KEYS = (
     "env_kwargs",
     "curriculum",
 )
+
+
+#: Hyperparameters that take rl-zoo's linear schedule `lin_<start>`.
+SCHEDULED_KEYS = ("learning_rate", "clip_range")
 
 
 class ConfigError(ValueError):
@@ -129,6 +134,22 @@ def _parse_policy_kwargs(value: Any) -> dict[str, Any]:
     if not isinstance(parsed, dict):
         raise ConfigError(f"policy_kwargs {value!r} must evaluate to a dict")
     return parsed
+
+
+def schedule(key: str, value: Any) -> Any:
+    """rl-zoo's `lin_<start>` (e.g. `learning_rate: lin_3e-4`): a value falling linearly from start to 0 over
+    the run's n_timesteps (SB3's progress_remaining: a time budget that stops the run early stops it partway).
+    A number written as YAML reads it as a string (`3e-4` without a dot) is that number; numbers pass as they are."""
+    if not isinstance(value, str):
+        return value
+    text = value.removeprefix("lin_")
+    try:
+        number = float(text)
+    except ValueError:
+        number = float("nan")
+    if not (np.isfinite(number) and number > 0.0):
+        raise ConfigError(f"{key} {value!r} is invalid: expected a positive number or lin_<positive number>")
+    return LinearSchedule(number, 0.0, 1.0) if text != value else number
 
 
 def normalize_kwargs(value: Any) -> dict[str, Any] | None:
@@ -263,6 +284,9 @@ def build_model(
     kwargs = {k: v for k, v in hyperparams.items() if k not in ZOO_KEYS}
     if "policy_kwargs" in kwargs:
         kwargs["policy_kwargs"] = _parse_policy_kwargs(kwargs["policy_kwargs"])
+    for key in SCHEDULED_KEYS:
+        if key in kwargs:
+            kwargs[key] = schedule(key, kwargs[key])
     try:
         return ALGORITHMS[algo](
             hyperparams.get("policy", "MlpLstmPolicy" if algo == "ppo_lstm" else "MlpPolicy"),

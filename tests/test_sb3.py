@@ -15,6 +15,7 @@ from agents.sb3 import (
     SPURIOUS_N_STEP_WARNING,
     AgentController,
     ConfigError,
+    build_model,
     load_agent,
     load_hyperparams,
     load_model,
@@ -112,6 +113,29 @@ def test_hyperparameter_files(tmp_path):
         load_hyperparams("ppo", ENV_ID, tmp_path / "missing.yml")
     assert normalize_kwargs("{'norm_obs': True, 'norm_reward': False}") == {"norm_obs": True, "norm_reward": False}
     assert normalize_kwargs(True) == {} and normalize_kwargs(False) is None
+
+
+def test_a_linear_schedule_falls_to_zero_over_the_run_and_survives_a_reload(tmp_path):
+    """rl-zoo's lin_<start>: the optimiser's rate follows start · progress_remaining; the saved model keeps it."""
+    venv = make_vec_env(ENV_ID, 4, seed=0, env_kwargs={"duration": 0.2})
+    hyperparams = {"n_steps": 16, "batch_size": 32, "n_epochs": 1, "learning_rate": "lin_1e-3", "clip_range": "lin_0.2"}
+    model = build_model("ppo", venv, hyperparams, seed=0, device="cpu", tensorboard_log=None)
+    model.learn(128)  # two rollouts of 64: their updates at progress_remaining 0.5 and 0
+    assert model.policy.optimizer.param_groups[0]["lr"] == 0.0  # a constant 1e-3 would still be there
+    assert model.lr_schedule(0.25) == pytest.approx(2.5e-4) and model.clip_range(0.25) == pytest.approx(0.05)
+    model.save(tmp_path / "model")
+    assert PPO.load(tmp_path / "model.zip", device="cpu").lr_schedule(0.5) == pytest.approx(5e-4)
+    constant = build_model(
+        "ppo", venv, {"n_steps": 16, "learning_rate": "3e-4"}, seed=0, device="cpu", tensorboard_log=None
+    )
+    assert constant.lr_schedule(0.1) == pytest.approx(3e-4)  # YAML reads 3e-4 without a dot as a string
+
+
+@pytest.mark.parametrize("value", ["lin_", "lin_fast", "lin_-3e-4", "lin_nan", "linear_3e-4", "0"])
+def test_a_malformed_schedule_is_refused_naming_the_key(value):
+    venv = make_vec_env(ENV_ID, 2, seed=0, env_kwargs={"duration": 0.2})
+    with pytest.raises(ConfigError, match=f"learning_rate '{value}' is invalid: expected a positive number or lin_"):
+        build_model("ppo", venv, {"learning_rate": value}, seed=0, device="cpu", tensorboard_log=None)
 
 
 def test_missing_model_file_is_a_clear_error(tmp_path):
