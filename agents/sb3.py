@@ -75,7 +75,7 @@ ZOO_KEYS = (
 
 
 #: Hyperparameters that take rl-zoo's linear schedule `lin_<start>`.
-SCHEDULED_KEYS = ("learning_rate", "clip_range")
+SCHEDULED_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
 
 
 class ConfigError(ValueError):

@@ -129,7 +129,9 @@ def baseline_env_overrides(env_id: str, name: str) -> dict[str, Any]:
 
 def baseline_env_requires(env_id: str, name: str) -> dict[str, Any]:
     """Env keywords baseline `name` must run with whatever the scoring env sets: the native action
-    mode (`NATIVE_ACTION_MODES`) where the env has an `action_mode` keyword. A scoreboard applies them
+    mode (`NATIVE_ACTION_MODES`) where the env has an `action_mode` keyword, with the keywords only another
+    mode takes at their defaults (the module's `NATIVE_MODE_DEFAULTS`, e.g. MinimumTime-v0's
+    `slip_control_frequency`, which a torque-mode env refuses). A scoreboard applies them
     only where its keywords set another value (`agents.scoreboard.run_scoreboard`), so a default one is
     unchanged. ValueError for an env with an `action_mode` keyword but no native mode listed: a
     baseline would otherwise run in whatever mode the scoring keywords set."""
@@ -143,4 +145,4 @@ def baseline_env_requires(env_id: str, name: str) -> dict[str, Any]:
         return {}
     if env_id not in NATIVE_ACTION_MODES:
         raise ValueError(f"{env_id} has an action_mode keyword but no native baseline mode in NATIVE_ACTION_MODES")
-    return {"action_mode": NATIVE_ACTION_MODES[env_id][0]}
+    return {"action_mode": NATIVE_ACTION_MODES[env_id][0], **getattr(module, "NATIVE_MODE_DEFAULTS", {})}

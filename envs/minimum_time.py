@@ -82,6 +82,8 @@ METRICS = (
 #: and the control rate (how long an action is held, and the period the accelerometer averages over). A policy
 #: deciding at 100 Hz on the slip-ratio action learns the maneuver far better than at 500 Hz (docs/results.md).
 ACTION_KEYWORDS = (*CAR_ACTION_KEYWORDS, *SLIP_RATE_DEFAULTS, "policy_frequency")
+#: Keywords of the slip-target mode only, at the values the native torque mode (the baselines') runs with.
+NATIVE_MODE_DEFAULTS = dict(SLIP_RATE_DEFAULTS)
 
 #: The observation, A = number of driven axles (set by the car: `vehicle`, `drive`, `vehicle_params`,
 #: which also size the action): an agent is scored on an env built with the values it was trained with.

@@ -183,8 +183,9 @@ def test_the_action_keywords_are_carried_from_training_to_scoring(env_id):
 
 @pytest.mark.parametrize("noise", [{}, NOISE])
 def test_a_faster_slip_loop_is_the_fast_env_with_each_action_held(noise):
-    """slip_control_frequency=500 under 100 Hz decisions runs the SRC on sensors read every 2 ms: the 500 Hz env
-    with each action held for five steps, bit for bit (the reads' noise drawn as that env's observations draw it)."""
+    """slip_control_frequency=500 under 100 Hz decisions runs the SRC on sensors read every 2 ms: the physical
+    trajectory of the 500 Hz env with each action held for five steps, bit for bit, until an episode ends (the reads'
+    noise drawn as that env's observations draw it; the 100 Hz env's accelerometer averages over its 10 ms)."""
     kwargs = dict(scenario="tab7", action_mode="slip_target", **noise)
     slow = vector(MINIMUM_TIME, 3, policy_frequency=100, slip_control_frequency=500, **kwargs)
     fast = vector(MINIMUM_TIME, 3, policy_frequency=500, **kwargs)
@@ -255,6 +256,28 @@ def test_every_baseline_refuses_a_slip_target_env(env_id):
             make_baseline(env_id, name, vec)
     with pytest.raises(ValueError, match="action_mode='torque'"):
         make_baseline(env_id, next(iter(BASELINES[env_id])), vec.unwrapped)
+
+
+def test_a_scoreboard_runs_baselines_at_the_native_loop_rate_beside_a_faster_slip_loop_agent():
+    """Scoring keywords with slip_control_frequency (train.py's scoreboard on the run's keywords) run the baselines
+    on torque-mode envs without it (they refuse it), on the same episodes as a scoreboard that never set it."""
+    agent = ControllerSpec("agent", lambda venv: constant(venv, 0.16 / 0.4))
+    keywords = {
+        "scenario": "tab7",
+        "action_mode": "slip_target",
+        "policy_frequency": 100,
+        "slip_control_frequency": 500,
+    }
+    board = run_scoreboard(
+        MINIMUM_TIME, [baseline_spec(MINIMUM_TIME, "bang_bang_estimated"), agent], 2, 1000, keywords, record=False
+    )
+    baseline, _ = board.scores
+    assert baseline.env_overrides == {"prior_map": "estimated", "action_mode": "torque", "slip_control_frequency": None}
+    unset = {"scenario": "tab7", "policy_frequency": 100}
+    plain = run_scoreboard(
+        MINIMUM_TIME, [baseline_spec(MINIMUM_TIME, "bang_bang_estimated")], 2, 1000, unset, record=False
+    )
+    np.testing.assert_array_equal(baseline.result.metrics["t_final"], plain.scores[0].result.metrics["t_final"])
 
 
 def test_a_residual_on_a_slip_target_env_is_refused():
