@@ -52,29 +52,31 @@ chassis/TireWorkload-v0:
   env_kwargs: {force_feature: true}
 
 chassis/StickSlip-v0:
-  # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward
-  # is a per-step log error, so γ = 0.99 (horizon ≈ 100 steps = 0.1 s, the closed loop's
-  # time scale). Small initial exploration: ±100 N actions, friction of 1–1.5 N. Trained without a bound (and at
-  # 120 s) it ran the mass away at once (score -0.94): a runaway saturates the log error and leaves no gradient
-  # back. With runaway_error 0.01 an episode ends when the error passes 1 cm, charged every step it cuts off; one
-  # seed at 600 s (4.85 M timesteps) then scored 0.307 on `default` and 0.295 on `test`, scored as ever on the env
-  # without the bound; on the leaderboard (3 seeds) at 5 M timesteps 0.409 and 0.308, every seed's periodic
-  # evaluations still rising at the end, at 10 M 0.460 (99 % of lugre_observer) and 0.305, above every baseline on
-  # `test` (docs/results.md, the seventh round). 10 M timesteps take 8-10 minutes here.
+  # 1 kHz control, episodes of 4 moves and dwells (5–16 s = 5,000–16,000 steps); the reward is a per-step log
+  # error. runaway_error 0.01 ends an episode when the error passes 1 cm, charged every step it cuts off: trained
+  # without it the agent ran the mass away at once (a runaway saturates the log error and leaves no gradient back).
+  # The hyperparameters are the best of an 8-sample search over the earlier hand-set block (docs/results.md, the
+  # twelfth round):
+  #   python leaderboard.py tune --env chassis/StickSlip-v0 --trials 8 --timesteps 10000000 --time-budget 300
+  # whose samples scored 0.464, 0.423, 0.338, 0.324, 0.065, 0.063, 0.062 and 0.061 on the 32 evaluation episodes
+  # (seed 500…). Short rollouts (64 steps of 64 rows, two batches of 2048, 5 epochs) give twice the gradient steps
+  # per timestep of the earlier block (256 steps, batch 4096) on a [128, 128] net: 5.6 M timesteps in the suite's
+  # 600 s against its 10 M, and seeds 0 and 1 scored 0.534 and 0.529 on `default`, 0.328 and 0.287 on `test`
+  # (the earlier block's 0.427 and 0.537, 0.234 and 0.326), above lugre_observer and adaptive on both.
   env_kwargs: {runaway_error: 0.01}
   n_envs: 64
   n_timesteps: !!float 1e7
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
-  n_steps: 256
-  batch_size: 4096
+  n_steps: 64
+  batch_size: 2048
   n_epochs: 5
-  gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: !!float 3e-4
+  gamma: 0.99            # horizon ≈ 100 steps = 0.1 s, the closed loop's time scale
+  gae_lambda: 0.9377983131657317
+  learning_rate: 0.00047756638508070437
   clip_range: 0.2
-  ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+  ent_coef: !!float 3.492450757022387e-06
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-1.331)"
 
 chassis/PreviewSuspension-v0:
   # 50 Hz valve commands, 20 s episodes (1,000 steps) on a random surface at 8 km/h. The
