@@ -59,10 +59,11 @@ chassis/StickSlip-v0:
   # twelfth round):
   #   python leaderboard.py tune --env chassis/StickSlip-v0 --trials 8 --timesteps 10000000 --time-budget 300
   # whose samples scored 0.464, 0.423, 0.338, 0.324, 0.065, 0.063, 0.062 and 0.061 on the 32 evaluation episodes
-  # (seed 500…). Short rollouts (64 steps of 64 rows, two batches of 2048, 5 epochs) give twice the gradient steps
-  # per timestep of the earlier block (256 steps, batch 4096) on a [128, 128] net: 5.6 M timesteps in the suite's
-  # 600 s against its 10 M, and seeds 0 and 1 scored 0.534 and 0.529 on `default`, 0.328 and 0.287 on `test`
-  # (the earlier block's 0.427 and 0.537, 0.234 and 0.326), above lugre_observer and adaptive on both.
+  # (seed 500…). Short rollouts (64 steps of 64 rows, two batches of 2048, 5 epochs: twice the gradient steps per
+  # timestep of the earlier block's 256 steps and batches of 4096) on a [128, 128] net. With the periodic
+  # evaluations it trains about 5 M of its 10 M timesteps in the suite's 600 s (the earlier block reached 10 M), and
+  # seeds 0 and 1 scored 0.534 and 0.529 on `default`, 0.328 and 0.287 on `test` (the earlier block's 0.427 and
+  # 0.537, 0.234 and 0.326), above lugre_observer and adaptive on both.
   env_kwargs: {runaway_error: 0.01}
   n_envs: 64
   n_timesteps: !!float 1e7
