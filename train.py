@@ -19,11 +19,13 @@ A user error prints one line on stderr and exits with status 2, before any work.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import math
 import signal
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -176,6 +178,41 @@ def new_run_dir(log_folder: str, algo: str, env_id: str) -> Path:
     while (root / f"{stem}_{k}").exists():
         k += 1
     return root / f"{stem}_{k}"
+
+
+def claim_run_dir(run: dict[str, Any]) -> Path:
+    """Create the new run's folder: the one resolve_run proposed, or, where another train.py started into the
+    same log folder has taken it since, the next free one (mkdir fails on a folder that exists, so two runs
+    started at once never share one)."""
+    path = Path(run["run_dir"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    while True:
+        try:
+            path.mkdir()
+            return path
+        except FileExistsError:
+            path = new_run_dir(str(path.parent.parent), run["algo"], run["env"])
+
+
+@contextlib.contextmanager
+def run_folder(run: dict[str, Any], resume: bool) -> Iterator[Path]:
+    """The run's folder: a resumed run's, or a new one claimed (run["run_dir"] names it); where the new run fails
+    before it holds a file, that folder and the parents claiming it created are removed again."""
+    if resume:
+        yield Path(run["run_dir"])
+        return
+    existed = next(p for p in Path(run["run_dir"]).parents if p.is_dir())
+    path = claim_run_dir(run)
+    run["run_dir"] = str(path)
+    try:
+        yield path
+    except BaseException:
+        with contextlib.suppress(OSError):  # a folder that holds files, or another run's folder, stays
+            for folder in (path, *path.parents):
+                if folder == existed:
+                    break
+                folder.rmdir()
+        raise
 
 
 RUN_KEYS = {"algo", "env", "seed", "n_envs", "n_timesteps", "env_kwargs", "hyperparams"}
@@ -671,7 +708,6 @@ def train(
         callbacks.append(checkpoint_callback(run_dir, venv, checkpoint_freq))
     planned, note = planned_timesteps(model, run["n_timesteps"])
     run["n_timesteps_rounded"] = planned
-    run_dir.mkdir(parents=True, exist_ok=True)
     atomic_write(run_dir / "config.yml", lambda p: Path(p).write_text(yaml.safe_dump(run, sort_keys=False)))
     if note:
         print(f"training to {planned:,} timesteps: {note}" if planned else f"training: {note}")
@@ -801,17 +837,18 @@ def main(argv: list[str] | None = None) -> int:
             run = resolve_run(args, given)
             check_run(run, args.score_episodes)
             progress = want_progress(args.progress)
-            trained = train(
-                run,
-                args.eval_freq,
-                args.eval_episodes,
-                progress,
-                args.device,
-                resume=bool(args.resume),
-                time_budget=args.time_budget,
-                tensorboard_log=args.tensorboard_log,
-                checkpoint_freq=args.checkpoint_freq,
-            )
+            with run_folder(run, resume=bool(args.resume)):
+                trained = train(
+                    run,
+                    args.eval_freq,
+                    args.eval_episodes,
+                    progress,
+                    args.device,
+                    resume=bool(args.resume),
+                    time_budget=args.time_budget,
+                    tensorboard_log=args.tensorboard_log,
+                    checkpoint_freq=args.checkpoint_freq,
+                )
             if args.score_episodes > 0:
                 score(run, args.score_episodes, args.score_seed, args.device, progress)
     except CliError as err:

@@ -207,6 +207,27 @@ def test_a_budget_of_whole_rollouts_is_not_reported_as_rounded(tmp_path, capsys)
     assert config["n_timesteps_rounded"] == 1024
 
 
+def test_runs_started_at_once_into_one_log_folder_get_a_folder_each(tmp_path, monkeypatch):
+    """The second run proposes its folder before the first has created it (two processes started together): it
+    must take the next one, not write its model and evaluations into the first run's."""
+    resolve = train.resolve_run
+    argv = ["-n", "64", "--n-envs", "2", *QUIET_TRAIN, "-f", str(tmp_path), *TINY]
+
+    def resolve_then_let_another_run_start(args: Any, given: set[str]) -> dict[str, Any]:
+        run = resolve(args, given)
+        monkeypatch.setattr(train, "resolve_run", resolve)
+        assert train.main([*argv, "--seed", "7"]) == 0  # it claims the folder this run proposed
+        return run
+
+    monkeypatch.setattr(train, "resolve_run", resolve_then_let_another_run_start)
+    assert train.main([*argv, "--seed", "3"]) == 0
+    folders = sorted((tmp_path / "ppo").iterdir())
+    assert [f.name for f in folders] == ["chassis_Traction-v0_1", "chassis_Traction-v0_2"]
+    assert [yaml.safe_load((f / "config.yml").read_text())["seed"] for f in folders] == [7, 3]
+    assert [yaml.safe_load((f / "config.yml").read_text())["run_dir"] for f in folders] == [str(f) for f in folders]
+    assert all((f / "model.zip").is_file() for f in folders)
+
+
 # 5. SIGTERM: the saved statistics agree with the model ------------------------------------
 
 
