@@ -13,8 +13,8 @@
 # Budgets fit a 2-core machine: each run stops at `timesteps` or after `time_budget` seconds of training
 # (periodic evaluations included), whichever comes first, two runs at a time with OMP_NUM_THREADS=1 each:
 # 120 s for Cornering-v0's residuals, 300 s for its slip-ratio PPO (2 M timesteps in about 2 minutes); 300 s on
-# StickSlip-v0's residuals; 420 s on Traction-v0 (its PPO runs stop at 1.2 M timesteps, in 3–6 minutes) and
-# PreviewSuspension-v0's PPO and SAC;
+# StickSlip-v0's residuals; 420 s on Traction-v0 (its PPO and TQC runs stop at 1.2 M timesteps, in 3–7 and 4–5
+# minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's two damping-force PPOs, whose periodic evaluations rise until 5–6 M timesteps,
 # and for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0
 # (its runs train 13–17 M of their 20 M timesteps in the 10 minutes; 14 minutes found no better checkpoint),
