@@ -172,43 +172,52 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def new_run_dir(log_folder: str, algo: str, env_id: str) -> Path:
+    """LOG/<algo>/<env>_<k>, the first k whose name is free (a dangling link takes it too: mkdir cannot pass it)."""
     root = Path(log_folder) / algo
     stem = env_id.replace("/", "_")
     k = 1
-    while (root / f"{stem}_{k}").exists():
+    while (root / f"{stem}_{k}").exists() or (root / f"{stem}_{k}").is_symlink():
         k += 1
     return root / f"{stem}_{k}"
 
 
-def claim_run_dir(run: dict[str, Any]) -> Path:
-    """Create the new run's folder: the one resolve_run proposed, or, where another train.py started into the
-    same log folder has taken it since, the next free one (mkdir fails on a folder that exists, so two runs
-    started at once never share one)."""
-    path = Path(run["run_dir"])
-    path.parent.mkdir(parents=True, exist_ok=True)
+def claim_run_dir(proposed: Path) -> Path:
+    """Create the new run's folder: `proposed` (resolve_run's), or, where another train.py started into the same
+    log folder has taken it since, the next number up (mkdir fails on a folder that exists, so two runs started at
+    once never share one; a parent another run's cleanup removed meanwhile is made again)."""
+    stem, first = proposed.name.rsplit("_", 1)
+    k = int(first)
     while True:
+        path = proposed.parent / f"{stem}_{k}"
         try:
+            path.parent.mkdir(parents=True, exist_ok=True)
             path.mkdir()
             return path
         except FileExistsError:
-            path = new_run_dir(str(path.parent.parent), run["algo"], run["env"])
+            k += 1
+        except FileNotFoundError:
+            continue
+        except OSError as err:
+            raise CliError(f"--log-folder: cannot create the run folder {path}: {err.strerror}") from None
 
 
 @contextlib.contextmanager
-def run_folder(run: dict[str, Any], resume: bool) -> Iterator[Path]:
-    """The run's folder: a resumed run's, or a new one claimed (run["run_dir"] names it); where the new run fails
-    before it holds a file, that folder and the parents claiming it created are removed again."""
+def run_folder(run: dict[str, Any], resume: bool) -> Iterator[None]:
+    """Claim a new run's folder (run["run_dir"] then names it; a resumed run keeps its own); where the new run
+    fails before it holds a file, that folder and the parents claiming it created are removed again."""
     if resume:
-        yield Path(run["run_dir"])
+        yield
         return
-    existed = next(p for p in Path(run["run_dir"]).parents if p.is_dir())
-    path = claim_run_dir(run)
-    run["run_dir"] = str(path)
+    proposed = Path(run["run_dir"])
+    existed = next(p for p in proposed.parents if p.is_dir())
+    claimed: Path | None = None
     try:
-        yield path
+        claimed = claim_run_dir(proposed)
+        run["run_dir"] = str(claimed)
+        yield
     except BaseException:
         with contextlib.suppress(OSError):  # a folder that holds files, or another run's folder, stays
-            for folder in (path, *path.parents):
+            for folder in (claimed, *claimed.parents) if claimed else proposed.parents:
                 if folder == existed:
                     break
                 folder.rmdir()

@@ -31,6 +31,7 @@ envs:
     algos: [ppo, tqc]
     agents:
       ppo_slip_target: {algo: ppo, env_kwargs: {action_mode: slip_target}, conf_file: configs/ppo-slip-target.yml}
+      tqc_10min: {algo: tqc, timesteps: 2400000, time_budget: 600}
     seeds: [0, 1, 2]
     timesteps: 1200000
     time_budget: 420

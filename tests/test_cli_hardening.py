@@ -228,6 +228,27 @@ def test_runs_started_at_once_into_one_log_folder_get_a_folder_each(tmp_path, mo
     assert all((f / "model.zip").is_file() for f in folders)
 
 
+def test_a_run_refused_before_it_writes_removes_its_folder_and_keeps_what_existed(tmp_path, capsys, monkeypatch):
+    import agents.sb3
+
+    def refuse(*args: Any, **kwargs: Any) -> Any:
+        raise agents.sb3.ConfigError("a block the model refuses")
+
+    monkeypatch.setattr(agents.sb3, "build_model", refuse)
+    (tmp_path / "ppo").mkdir()  # an earlier, empty algo folder: not the run's to remove
+    argv = ["-n", "64", "--n-envs", "2", *QUIET_TRAIN, "-f", str(tmp_path), *TINY]
+    assert exit_code(train.main, argv) == 2
+    assert "a block the model refuses" in one_error_line(capsys.readouterr().err, "train.py")
+    assert (tmp_path / "ppo").is_dir() and not any((tmp_path / "ppo").iterdir())
+
+
+def test_a_dangling_link_at_the_proposed_folder_is_stepped_over(tmp_path):
+    (tmp_path / "ppo").mkdir()
+    (tmp_path / "ppo" / "chassis_Traction-v0_1").symlink_to(tmp_path / "nowhere")
+    assert train.main(["-n", "64", "--n-envs", "2", *QUIET_TRAIN, "-f", str(tmp_path), *TINY]) == 0
+    assert (tmp_path / "ppo" / "chassis_Traction-v0_2" / "model.zip").is_file()
+
+
 # 5. SIGTERM: the saved statistics agree with the model ------------------------------------
 
 
