@@ -133,7 +133,8 @@ class LongitudinalCar:
         for tick in range(ticks):
             if tick:
                 speed, wheel, _, streams = self.sensors(slice(None), np.zeros(self.num_envs), streams, False)
-                speed, wheel = self._as_observed(speed[:, None], wheel)
+                layout = self.observation_layout
+                speed, wheel = layout.carried("speed", speed[:, None]), layout.carried("wheel_speed", wheel)
                 torque, integral = self._slip_loop(action, speed, wheel, integral)
             else:
                 torque, integral = self.torque_action(action, integral)
@@ -165,17 +166,6 @@ class LongitudinalCar:
             self.slip_torque_max,
         )
         return torque / self.slip_torque_max, integral
-
-    def _as_observed(self, speed: np.ndarray, wheel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Speeds [m/s] as the observation would carry them: scaled, rounded to float32, clipped, decoded."""
-        layout = self.observation_layout
-        blocks = {block.name: block for block in layout.blocks}
-        out = []
-        for name, value in (("speed", speed), ("wheel_speed", wheel)):
-            block = blocks[name]
-            stored = np.clip(np.float32(value / block.scale), -block.bound, block.bound)
-            out.append(np.asarray(stored, dtype=np.float64) * block.scale)
-        return out[0], out[1]
 
     def _measured_speeds(self) -> tuple[np.ndarray, np.ndarray]:
         """(V (N, 1), r·ω (N, A)) [m/s] decoded from the current observation, as

@@ -150,6 +150,18 @@ class Block:
             return str(self.scale)
         return "1" if self.scale == 1.0 else f"/ {self.scale:g}" if isinstance(self.scale, float) else f"/ {self.scale}"
 
+    def encode(self, value: np.ndarray) -> np.ndarray:
+        """Physical values → the block's scaled entries (before the float32 store and the clip)."""
+        if isinstance(self.scale, LogScale):
+            return self.scale.encode(value)
+        return value / self.scale if self.scale != 1.0 else value
+
+    def decode(self, scaled: np.ndarray) -> np.ndarray:
+        """The block's scaled entries → physical values."""
+        if isinstance(self.scale, LogScale):
+            return self.scale.decode(scaled)
+        return scaled * self.scale if self.scale != 1.0 else scaled
+
 
 def _symbols(blocks: tuple[Block, ...]) -> set[str]:
     """The symbolic widths and scales of `blocks` (what `resolve` needs values for)."""
@@ -234,11 +246,7 @@ class ObservationLayout:
         if values.keys() != self._slices.keys():
             raise ValueError(f"observation write needs exactly {list(self._slices)}, got {list(values)}")
         for block in self.blocks:
-            value = values[block.name]
-            if isinstance(block.scale, LogScale):
-                value = block.scale.encode(value)
-            elif block.scale != 1.0:
-                value = value / block.scale
+            value = block.encode(values[block.name])
             if block.width == 1:  # a column: (n,) or (n, 1) values
                 obs[index, self._slices[block.name].start] = value[:, 0] if np.ndim(value) == 2 else value
             else:
@@ -256,13 +264,16 @@ class ObservationLayout:
         obs = np.asarray(obs, dtype=np.float64)
         out = {}
         for block in self.blocks:
-            part = obs[:, self._slices[block.name]]
-            if isinstance(block.scale, LogScale):
-                part = block.scale.decode(part)
-            elif block.scale != 1.0:
-                part = part * block.scale
+            part = block.decode(obs[:, self._slices[block.name]])
             out[block.name] = part[:, 0] if block.width == 1 and block.name not in self.vectors else part
         return out
+
+    def carried(self, name: str, value: np.ndarray) -> np.ndarray:
+        """Block `name`'s physical values as an observation carries them: encoded, stored as float32, clipped to
+        ±bound and decoded (what a controller reading the observation sees, without writing one)."""
+        block = next(b for b in self.blocks if b.name == name)
+        stored = np.clip(np.float32(block.encode(value)), -block.bound, block.bound)
+        return block.decode(np.asarray(stored, dtype=np.float64))
 
     def table(self) -> str:
         """The docstring's observation table (Markdown), in vector order."""
