@@ -148,16 +148,29 @@ def search(args: argparse.Namespace, base: dict[str, Any], out: Path) -> dict[st
     best = results.get_best_result()
     entry = entry_with(base, best.config["sample"])
     entry["n_timesteps"] = float(args.timesteps)
-    samples = sorted(
-        (r.metrics.get("score", float("nan")) for r in results if r.metrics), key=lambda s: -s if np.isfinite(s) else 0
-    )
-    conf_flag = f" -c {args.conf_file}" if args.conf_file else ""
+    samples = ranked_scores(r.metrics.get("score", float("nan")) for r in results if r.metrics)
     header = (
-        f"# leaderboard.py tune --env {args.env} --algo {args.algo}{conf_flag} --trials {args.trials}"
-        f" --timesteps {args.timesteps}"
+        f"# {search_command(args)}"
         f"\n# best mean score {best.metrics['score']:.4f} on {args.eval_episodes} evaluation episodes (seed "
         f"{EVAL_SEED}…); all samples: {', '.join(f'{s:.3f}' for s in samples)}; {time.time() - started:.0f} s\n"
     )
     block = {args.env: entry}
     atomic_write(out, lambda p: Path(p).write_text(header + yaml.safe_dump(block, sort_keys=False)))
     return block
+
+
+def search_command(args: argparse.Namespace) -> str:
+    """The `leaderboard.py tune` command that reproduces the search (every flag that shapes its samples)."""
+    command = f"leaderboard.py tune --env {args.env} --algo {args.algo}"
+    if args.conf_file:
+        command += f" -c {args.conf_file}"
+    command += f" --trials {args.trials} --timesteps {args.timesteps}"
+    if args.time_budget:
+        command += f" --time-budget {args.time_budget:g}"
+    return command + f" --eval-episodes {args.eval_episodes} --seed {args.seed}"
+
+
+def ranked_scores(scores: Any) -> list[float]:
+    """The samples' scores best first; a failed sample (−inf, NaN) last."""
+    values = [float(s) for s in scores]
+    return sorted(values, key=lambda s: -s if np.isfinite(s) else np.inf)

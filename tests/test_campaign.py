@@ -4,6 +4,7 @@ agent variants and changed config blocks; the search space and `leaderboard.py t
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import signal
@@ -12,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -84,7 +86,6 @@ def test_the_search_can_keep_the_base_blocks_discount():
 
 def test_tune_samples_from_the_space_of_its_base_block(tmp_path, monkeypatch):
     """search() hands Tune the space with the -c block's γ (0.999) among the discounts (Ray is not started)."""
-    import argparse
 
     from ray import tune
 
@@ -109,6 +110,19 @@ def test_tune_samples_from_the_space_of_its_base_block(tmp_path, monkeypatch):
     assert 0.999 in space["sample"]["gamma"].categories and space["setup"]["conf_file"] == conf
 
 
+def test_the_search_record_names_every_flag_that_shapes_the_samples_and_ranks_failures_last():
+    from agents.search import ranked_scores, search_command
+
+    args = argparse.Namespace(env="chassis/StickSlip-v0", algo="sac", conf_file=None, trials=8, timesteps=4_000_000)
+    args.__dict__.update(time_budget=300.0, eval_episodes=32, seed=3)
+    assert search_command(args) == (
+        "leaderboard.py tune --env chassis/StickSlip-v0 --algo sac --trials 8 --timesteps 4000000 --time-budget 300"
+        " --eval-episodes 32 --seed 3"
+    )
+    ranked = ranked_scores([0.2, float("-inf"), -0.5, float("nan"), 0.7])
+    assert ranked[:3] == [0.7, 0.2, -0.5] and not np.isfinite(ranked[3:]).any()
+
+
 def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
     """The samples override the entry of the file given with -c (here the slip-target block, whose env_kwargs the
     written block keeps)."""
@@ -122,6 +136,7 @@ def test_tune_writes_the_best_sample_as_a_config_block(tmp_path):
     text = out.read_text()
     assert text.startswith(
         "# leaderboard.py tune --env chassis/Traction-v0 --algo ppo -c configs/ppo-slip-target.yml --trials 2"
+        " --timesteps 1024 --eval-episodes 4 --seed 0\n"
     )
     block = yaml.safe_load(text)["chassis/Traction-v0"]
     assert block["policy_kwargs"].startswith("dict(net_arch=") and 1e-5 <= block["learning_rate"] <= 3e-3
