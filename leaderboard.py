@@ -68,7 +68,17 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument("--timesteps", type=int, default=200_000, help="timesteps per sample (default: %(default)s)")
     tune.add_argument("--time-budget", type=float, default=None, metavar="SECONDS", help="per sample, optional")
     tune.add_argument("--eval-episodes", type=int, default=32, help="objective's episodes (default: %(default)s)")
-    tune.add_argument("--seed", type=int, default=0, help="seed of every sample's agent (default: %(default)s)")
+    tune.add_argument(
+        "--seed", type=int, default=0, help="seed of every sample's agent and of the sampler (default: %(default)s)"
+    )
+    tune.add_argument(
+        "--startup-trials",
+        type=int,
+        default=10,
+        metavar="K",
+        help="samples drawn at random before TPE models the scores (default: Optuna's 10; a search of at most K "
+        "samples is a seeded random search, the same points for every env of the algorithm)",
+    )
     tune.add_argument("--out", default=None, help="YAML block written here (default: results/tune/<algo>_<env>.yml)")
     add_ray_flags(tune)
     add_progress_flags(tune, "Ray Tune's trial table")
@@ -153,8 +163,8 @@ def tune_command(args: argparse.Namespace) -> int:
         check_hidden_observations(args.env, entry)
     except ConfigError as err:
         raise CliError(str(err)) from None
-    if args.trials < 1 or args.timesteps < 1 or args.eval_episodes < 1:
-        raise CliError("--trials, --timesteps and --eval-episodes must be >= 1")
+    if args.trials < 1 or args.timesteps < 1 or args.eval_episodes < 1 or args.startup_trials < 1:
+        raise CliError("--trials, --timesteps, --eval-episodes and --startup-trials must be >= 1")
     out = Path(args.out) if args.out else Path("results") / "tune" / f"{args.algo}_{args.env.replace('/', '_')}.yml"
     check_output_folder(out.parent, "--out")
     best = search(args, entry, out)

@@ -58,6 +58,14 @@ def space(algo: str, base_gamma: float | None = None) -> dict[str, Any]:
     return {**off_policy, "tau": tune.choice([0.005, 0.01, 0.02])}
 
 
+def sampler(seed: int, startup_trials: int) -> Any:
+    """Optuna's TPE: `startup_trials` random samples (its default 10), then samples where its model of the scores
+    expects improvement."""
+    import optuna
+
+    return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup_trials)
+
+
 def entry_with(base: dict[str, Any], sample: dict[str, Any]) -> dict[str, Any]:
     """The env's hyperparameter entry with a sample's values (net_arch and log_std_init into policy_kwargs)."""
     entry = dict(base)
@@ -136,7 +144,7 @@ def search(args: argparse.Namespace, base: dict[str, Any], out: Path) -> dict[st
             metric="score",
             mode="max",
             num_samples=args.trials,
-            search_alg=OptunaSearch(seed=args.seed),
+            search_alg=OptunaSearch(sampler=sampler(args.seed, args.startup_trials)),
         ),
         run_config=tune.RunConfig(
             name=f"tune-{args.algo}-{args.env.replace('/', '_')}",
@@ -167,7 +175,9 @@ def search_command(args: argparse.Namespace) -> str:
     command += f" --trials {args.trials} --timesteps {args.timesteps}"
     if args.time_budget:
         command += f" --time-budget {args.time_budget:g}"
-    return command + f" --eval-episodes {args.eval_episodes} --seed {args.seed}"
+    command += f" --eval-episodes {args.eval_episodes} --seed {args.seed}"
+    # Optuna's default is left out, so the records of searches made before the flag read as they were run.
+    return command + (f" --startup-trials {args.startup_trials}" if args.startup_trials != 10 else "")
 
 
 def ranked_scores(scores: Any) -> list[float]:

@@ -97,16 +97,18 @@ def test_tune_samples_from_the_space_of_its_base_block(tmp_path, monkeypatch):
         pass
 
     def tuner(trainable, param_space, **options):
-        raise Handed(param_space)
+        raise Handed(param_space, options)
 
     monkeypatch.setattr(agents.campaign, "init_ray", lambda address: None)
     monkeypatch.setattr(tune, "Tuner", tuner)
     conf = str(ROOT / "configs/experimental/ppo-shaped.yml")
     args = argparse.Namespace(env="chassis/MinimumTime-v0", algo="ppo", conf_file=conf, timesteps=1, time_budget=None)
-    args.__dict__.update(eval_episodes=1, seed=0, trials=1, address=None, progress=False)
+    args.__dict__.update(eval_episodes=1, seed=0, trials=1, address=None, progress=False, startup_trials=4)
     with pytest.raises(Handed) as handed:
         search(args, load_hyperparams("ppo", args.env, conf), tmp_path / "best.yml")
-    space = handed.value.args[0]
+    space, options = handed.value.args
+    sampler = options["tune_config"].search_alg._sampler
+    assert sampler._n_startup_trials == 4  # TPE models the scores from the fifth sample on
     assert 0.999 in space["sample"]["gamma"].categories and space["setup"]["conf_file"] == conf
 
 
@@ -114,11 +116,13 @@ def test_the_search_record_names_every_flag_that_shapes_the_samples_and_ranks_fa
     from agents.search import ranked_scores, search_command
 
     args = argparse.Namespace(env="chassis/StickSlip-v0", algo="sac", conf_file=None, trials=8, timesteps=4_000_000)
-    args.__dict__.update(time_budget=300.0, eval_episodes=32, seed=3)
+    args.__dict__.update(time_budget=300.0, eval_episodes=32, seed=3, startup_trials=10)
     assert search_command(args) == (
         "leaderboard.py tune --env chassis/StickSlip-v0 --algo sac --trials 8 --timesteps 4000000 --time-budget 300"
         " --eval-episodes 32 --seed 3"
     )
+    args.startup_trials = 4
+    assert search_command(args).endswith("--seed 3 --startup-trials 4")
     ranked = ranked_scores([0.2, float("-inf"), -0.5, float("nan"), 0.7])
     assert ranked[:3] == [0.7, 0.2, -0.5] and not np.isfinite(ranked[3:]).any()
 
@@ -168,6 +172,10 @@ def test_tune_refuses_an_env_without_an_entry_before_any_sample(tmp_path, capsys
     )
     err = capsys.readouterr().err
     assert "no_such_block" in err and err.count("\n") == 1 and not (tmp_path / "tune").exists()
+    command = ["tune", "--env", "chassis/Traction-v0", "--trials", "4", "--startup-trials", "0", "--out", str(out)]
+    assert leaderboard.main(command) == 2
+    err = capsys.readouterr().err
+    assert "--startup-trials must be >= 1" in err and err.count("\n") == 1 and not (tmp_path / "tune").exists()
 
 
 def test_a_failing_trial_is_recorded_with_its_error_and_the_report_marks_it(tmp_path):
