@@ -2,8 +2,7 @@
 # SAC's cost is its gradient steps: one gradient step per env step runs at only ~100 steps/s
 # on 2 CPU cores. These configs therefore collect from many batched envs and take few
 # gradient steps per env step: with n_envs = 64, train_freq = 1 and gradient_steps = 4, SAC
-# makes 4 gradient steps per 64 env steps (1 per 16); the searched blocks every 4 × 64 (PreviewSuspension-v0)
-# and 8 × 64 (StickSlip-v0).
+# makes 4 gradient steps per 64 env steps (1 per 16); PreviewSuspension-v0's searched block every 4 × 64.
 
 chassis/PreviewSuspension-v0:
   # The reward relative to the passive twin, scaled per road (reward_relative_to_passive): the raw
@@ -35,24 +34,23 @@ chassis/PreviewSuspension-v0:
   policy_kwargs: "dict(net_arch=[128, 128], log_std_init=0.544)"
 
 chassis/StickSlip-v0:
-  # It learns slowly in timesteps: with SAC's economy (4 gradient steps every 64 env steps) it was below pid at 120 s
-  # (0.26-0.29 M timesteps, score -0.28 on the leaderboard) and at 4 M timesteps in 14 minutes 0.387 on `default` and
-  # 0.271 on `test` (docs/results.md, the seventh round). The block is the best of the search `leaderboard.py tune
-  # --env chassis/StickSlip-v0 --algo sac --trials 8 --timesteps 4000000 --time-budget 300` (2026-12-25, 23 min on 2
-  # cores): score 0.413 on the 32 evaluation episodes from seed 500 (the others 0.268 ... -0.763), 2.74 M timesteps in
-  # its 300 s (4 gradient steps every 8 x 64 env steps: half as many per timestep). Its model scored 0.392 on `default`
-  # and 0.185 on `test`. n_timesteps is the suite's sac_14min budget.
+  # Same gradient-step economy as the other envs (4 gradient steps per 64 env steps). It learns slowly in
+  # timesteps: at 120 s (0.26-0.29 M timesteps) it was below pid (score -0.28 on the leaderboard); one seed at 600 s
+  # (2.67 M timesteps) scored 0.297 on `default`, above `adaptive`, and 0.250 on `test`, above every baseline; on
+  # the leaderboard at 4 M timesteps (3 seeds) 0.387 and 0.271 (docs/results.md, the seventh round). n_timesteps is
+  # what 14 minutes train here. The best of an 8-sample search (the fourteenth round: 4 gradient steps every 8 x 64
+  # env steps, gamma 0.98) trained the 4 M timesteps in 9 minutes but scored 0.381 and 0.261 there: not adopted.
   n_envs: 64
   n_timesteps: !!float 4e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   buffer_size: 1000000
-  learning_starts: 20000
+  learning_starts: 10000
   batch_size: 256
-  train_freq: 8
+  train_freq: 1
   gradient_steps: 4
-  gamma: 0.98
+  gamma: 0.99
   tau: 0.005
-  learning_rate: !!float 9.54e-4
+  learning_rate: !!float 3e-4
   ent_coef: auto
-  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.756)"
+  policy_kwargs: "dict(net_arch=[64, 64])"
