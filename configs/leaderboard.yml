@@ -49,7 +49,7 @@ envs:
     time_budget: 600
     test_sets: *sets
   chassis/TireWorkload-v0:
-    algos: [ppo]
+    algos: [ppo, sac]
     agents:
       ppo_slip_target_hidden: {algo: ppo, conf_file: configs/experimental/ppo-slip-target.yml}
     seeds: [0, 1, 2]

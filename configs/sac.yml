@@ -2,7 +2,8 @@
 # SAC's cost is its gradient steps: one gradient step per env step runs at only ~100 steps/s
 # on 2 CPU cores. These configs therefore collect from many batched envs and take few
 # gradient steps per env step: with n_envs = 64, train_freq = 1 and gradient_steps = 4, SAC
-# makes 4 gradient steps per 64 env steps (1 per 16); PreviewSuspension-v0's searched block every 4 × 64.
+# makes 4 gradient steps per 64 env steps (1 per 16); the searched blocks of PreviewSuspension-v0 and
+# TireWorkload-v0 every 4 × 64.
 
 chassis/PreviewSuspension-v0:
   # The reward relative to the passive twin, scaled per road (reward_relative_to_passive): the raw
@@ -54,3 +55,27 @@ chassis/StickSlip-v0:
   learning_rate: !!float 3e-4
   ent_coef: auto
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+chassis/TireWorkload-v0:
+  # The agent observes the tire force (force_feature, a hub load cell: what extremum_seeking climbs on). Without it
+  # and with the hand-set block (1 gradient step per 16 env steps, [64, 64]) SAC scored -0.31 on the leaderboard,
+  # below fixed_slip. The block is the best of the search `leaderboard.py tune --env chassis/TireWorkload-v0 --algo
+  # sac -c <that block with force_feature> --trials 8 --timesteps 2500000 --time-budget 300` (2026-12-25, 19 min):
+  # score 0.421 on the 32 evaluation episodes from seed 500 (the others 0.387 ... -20.3), 1.01 M timesteps in its
+  # 300 s. Seeds 0 and 1 at 600 s (1.9 M timesteps) scored 0.556 / 0.543 on `default` (extremum_seeking 0.570) and
+  # 0.001 / 0.153 on `test` (0.407; docs/results.md, the fourteenth round). One config for every tire model.
+  n_envs: 64
+  n_timesteps: !!float 2.5e6
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  buffer_size: 1000000
+  learning_starts: 20000
+  batch_size: 256
+  train_freq: 4
+  gradient_steps: 4
+  gamma: 0.95
+  tau: 0.02
+  learning_rate: !!float 2.29e-4
+  ent_coef: auto
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=0.891)"
+  env_kwargs: {force_feature: true}

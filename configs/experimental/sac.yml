@@ -2,7 +2,6 @@
 # (the standard leaderboard, 3 seeds at 120 s, `default` set; docs/results.md, "Configs that are not defaults"):
 #   chassis/Traction-v0: score -0.44 (below full_throttle)
 #   chassis/MinimumTime-v0: fails the maneuver (score 0.008 against bang_bang_estimated's 0.908)
-#   chassis/TireWorkload-v0: score -0.31 (below fixed_slip)
 #   chassis/Cornering-v0: fails the section (score -0.001 against conventional's 0.960)
 # They are not defaults: train.py uses them only when asked, e.g.
 #   python train.py --algo sac --env chassis/Traction-v0 -c configs/experimental/sac.yml
@@ -44,24 +43,6 @@ chassis/MinimumTime-v0:
   use_sde: true
   sde_sample_freq: 64
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
-
-chassis/TireWorkload-v0:
-  # Same gradient-step economy as Traction (4 gradient steps per 64 env steps); γ = 0.98 as
-  # for PPO (configs/ppo.yml). Pick the tire model with --env-kwargs tire_model:'brush'.
-  n_envs: 64
-  n_timesteps: !!float 1e6
-  policy: MlpPolicy
-  normalize: "{'norm_obs': True, 'norm_reward': False}"
-  buffer_size: 1000000
-  learning_starts: 10000
-  batch_size: 256
-  train_freq: 1
-  gradient_steps: 4
-  gamma: 0.98
-  tau: 0.005
-  learning_rate: !!float 3e-4
-  ent_coef: auto
-  policy_kwargs: "dict(net_arch=[64, 64])"
 
 chassis/Cornering-v0:
   # Same gradient-step economy as the other envs (4 gradient steps per 32 env steps): SAC
