@@ -259,8 +259,6 @@ def test_tire_workload_trains_and_scores_on_a_tiny_budget(tmp_path):
             "sac",
             "--env",
             "chassis/TireWorkload-v0",
-            "-c",
-            str(ROOT / "configs" / "experimental" / "sac.yml"),
             "-n",
             "512",
             "--n-envs",
