@@ -16,7 +16,8 @@ chassis/PreviewSuspension-v0:
   # --timesteps 3600000 --time-budget 300` (2026-12-25, 21 min on 2 cores): best sample's score 0.077 on the 32
   # evaluation episodes from seed 500 (the others 0.074 ... 0.011), 1.96 M timesteps in its 300 s. Its model scored
   # 0.080 on `default` and 0.101 on `test`; the earlier block (4 gradient steps every 64 env steps, lr 3e-4, γ 0.99,
-  # batch 256) 0.059 and 0.055 on the leaderboard. docs/results.md records the search (the fourteenth round).
+  # batch 256) 0.059 and 0.055 on the leaderboard, this block 0.072 / 0.065 and, on a faster day, 0.089 / 0.054
+  # (3 seeds, 420 s). docs/results.md records the search (the fourteenth round).
   n_envs: 64
   n_timesteps: !!float 3.6e6
   policy: MlpPolicy
