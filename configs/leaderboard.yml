@@ -19,12 +19,12 @@
 # and for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0
 # (its runs train 13–17 M of their 20 M timesteps in the 10 minutes; 14 minutes found no better checkpoint),
 # StickSlip-v0's PPO (the searched block: about 5 of its 10 M timesteps) and TireWorkload-v0's three (the
-# searched PPO block: 2.5 M timesteps in about 10 minutes beside another run; the slip-ratio one as many at most; the
-# SAC about 1.9 M). The 60 runs and the scoring take about 4 hours there, by the machine's speed on the day (the last
-# full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45, TireWorkload-v0's
-# searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20, TireWorkload-v0's
-# slip-ratio PPO about 20, PreviewSuspension-v0's feedback PPO about 25, Traction-v0's tqc_10min about 17,
-# TireWorkload-v0's SAC about 23).
+# searched PPO block: 2.5 M timesteps in about 10 minutes beside another run; the slip-ratio one as many at most;
+# the SAC 2.0-2.1 M). The 60 runs and the scoring take about 4 hours there, by the machine's speed on the day (the
+# last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45,
+# TireWorkload-v0's searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20,
+# TireWorkload-v0's slip-ratio PPO about 20, PreviewSuspension-v0's feedback PPO about 25, Traction-v0's tqc_10min
+# about 17, TireWorkload-v0's SAC about 21).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
