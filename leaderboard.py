@@ -34,6 +34,7 @@ from agents.cli import (
     report,
     want_progress,
 )
+from agents.search import STARTUP_TRIALS
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -74,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument(
         "--startup-trials",
         type=int,
-        default=10,
+        default=STARTUP_TRIALS,
         metavar="K",
         help="samples drawn at random before TPE models the scores (default: Optuna's 10; a search of at most K "
         "samples is a seeded random search, the same points for every env of the algorithm)",

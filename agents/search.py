@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,8 @@ import yaml
 #: (learning rate, horizon, batch, exploration width, network size). Values are rl-zoo keys.
 NET_ARCHS = ("[64, 64]", "[128, 128]", "[256, 256]")
 GAMMAS = (0.95, 0.98, 0.99, 0.995)
+#: Optuna TPE's own default count of random samples before it models the scores.
+STARTUP_TRIALS = 10
 
 
 def gammas(base_gamma: float | None) -> list[float]:
@@ -177,10 +180,10 @@ def search_command(args: argparse.Namespace) -> str:
         command += f" --time-budget {args.time_budget:g}"
     command += f" --eval-episodes {args.eval_episodes} --seed {args.seed}"
     # Optuna's default is left out, so the records of searches made before the flag read as they were run.
-    return command + (f" --startup-trials {args.startup_trials}" if args.startup_trials != 10 else "")
+    return command + (f" --startup-trials {args.startup_trials}" if args.startup_trials != STARTUP_TRIALS else "")
 
 
-def ranked_scores(scores: Any) -> list[float]:
+def ranked_scores(scores: Iterable[float]) -> list[float]:
     """The samples' scores best first; a failed sample (−inf, NaN) last."""
     values = [float(s) for s in scores]
     return sorted(values, key=lambda s: -s if np.isfinite(s) else np.inf)
