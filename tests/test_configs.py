@@ -25,7 +25,7 @@ FILES = {
         "experimental/ppo-braking-limit-searched.yml",
         "experimental/ppo-slip-target.yml",
     ],
-    "sac": ["sac.yml", "experimental/sac.yml"],
+    "sac": ["sac.yml", "experimental/sac.yml", "experimental/sac-slip-target.yml"],
     "ppo_lstm": ["ppo_lstm.yml"],
     "tqc": ["tqc.yml"],
 }
