@@ -26,7 +26,7 @@
 # last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45,
 # TireWorkload-v0's searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20,
 # TireWorkload-v0's slip-ratio PPO about 20, PreviewSuspension-v0's feedback PPO about 25, Traction-v0's tqc_10min
-# about 17, TireWorkload-v0's SAC about 21, MinimumTime-v0's SAC about 24).
+# about 17, TireWorkload-v0's SAC about 21, MinimumTime-v0's SAC about 22).
 # docs/leaderboard.md is this suite's report on that machine.
 name: standard
 envs:
