@@ -77,8 +77,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=STARTUP_TRIALS,
         metavar="K",
-        help="samples drawn at random before TPE models the scores (default: Optuna's 10; a search of at most K "
-        "samples is a seeded random search, the same points for every env of the algorithm)",
+        help=f"samples drawn at random before TPE models the scores (default: Optuna's {STARTUP_TRIALS}; a search "
+        "of at most K samples is a seeded random search, the same points for every env of the algorithm)",
     )
     tune.add_argument("--out", default=None, help="YAML block written here (default: results/tune/<algo>_<env>.yml)")
     add_ray_flags(tune)

@@ -18,11 +18,10 @@
 # minutes; `tqc_10min` is the same TQC to 2.4 M, 8 minutes) and PreviewSuspension-v0's PPO and SAC;
 # 840 s for PreviewSuspension-v0's two damping-force PPOs, whose periodic evaluations rise until 5–6 M timesteps,
 # and for StickSlip-v0's SAC (4 M timesteps in 13–14 minutes; at 120 s it was below pid); 600 s on MinimumTime-v0
-# (its PPO runs train 13–17 M of their 20 M timesteps in the 10 minutes, 14 minutes found no better checkpoint;
-# its SAC 5.4-5.7 M),
-# StickSlip-v0's PPO (the searched block: about 5 of its 10 M timesteps) and TireWorkload-v0's three (the
-# searched PPO block: 2.5 M timesteps in about 10 minutes beside another run; the slip-ratio one as many at most;
-# the SAC 2.0-2.1 M). The 63 runs and the scoring take about 4 hours there, by the machine's speed on the day (the
+# (its PPO runs train 13–17 M of their 20 M timesteps in the 10 minutes, 14 minutes found no better checkpoint; its
+# SAC 5.4–5.7 M), StickSlip-v0's PPO (the searched block: about 5 of its 10 M timesteps) and TireWorkload-v0's three
+# (the searched PPO block: 2.5 M timesteps in about 10 minutes beside another run; the slip-ratio one as many at most;
+# the SAC 2.0–2.1 M). The 63 runs and the scoring take about 4 hours there, by the machine's speed on the day (the
 # last full run's 33 took 70 minutes, the 6 added on Cornering-v0 5 more, the 6 on StickSlip-v0 about 45,
 # TireWorkload-v0's searched block about 15 more than its earlier one, MinimumTime-v0's searched one about 20,
 # TireWorkload-v0's slip-ratio PPO about 20, PreviewSuspension-v0's feedback PPO about 25, Traction-v0's tqc_10min
